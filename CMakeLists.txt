@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(tdb VERSION 0.1.0 LANGUAGES CXX)
+
+# tdb: touchdown-bearing design tool. Modules: core (physics, Eigen + SUNDIALS only), optim, calibration,
+# cli (the edge: YAML, CLI11, files, reports). See README.md.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# third-party (DEPENDENCIES.md); imported targets carry their include dirs as SYSTEM
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvodes)
+find_package(yaml-cpp 0.7 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+find_package(fmt 9 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+# warnings on for our own targets only
+function(tdb_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+endfunction()
+
+# the git revision for `tdb --version`, read at configure time (set-up reconfigures on every run)
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE TDB_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+execute_process(COMMAND git status --porcelain --untracked-files=no WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE TDB_GIT_DIRTY OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT TDB_GIT_REVISION)
+  set(TDB_GIT_REVISION "unknown")
+elseif(TDB_GIT_DIRTY)
+  set(TDB_GIT_REVISION "${TDB_GIT_REVISION}-dirty")
+endif()
+
+add_subdirectory(core)
+add_subdirectory(optim)
+add_subdirectory(calibration)
+add_subdirectory(cli)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

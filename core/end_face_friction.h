@@ -1,0 +1,56 @@
+// Coulomb friction on the end-face annulus R_1..R_2 where the rotor shoulder rests on the inner ring
+// (paper §2.2, Figure 3; MODEL §3): uniform pressure P_a = F_a / (pi (R_2^2 - R_1^2)).
+//
+// The relative velocity (rotor minus ring) of the point at radius r, angle phi from the ring centre is
+// w(r, phi) = U + dw * r * e_phi, with U the translational slip of the rotor material point above the ring
+// centre and dw = theta_dot_r - theta_dot_b the spin slip; this is the paper's v_A,rb in housing axes.
+// The friction per area is -mu P_a SmoothSign(|w|) w/|w|; integrated it gives the paper's F_a,i, F_a,j and, in
+// pure spin slip (U = 0, |dw| R_1 beyond the regularization width), exactly the paper's closed-form torque
+// T_a = 2 mu F_a (R_2^3 - R_1^3) / (3 (R_2^2 - R_1^2)).
+#ifndef TDB_CORE_END_FACE_FRICTION_H_
+#define TDB_CORE_END_FACE_FRICTION_H_
+
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace tdb {
+
+// Tensor quadrature over the annulus: Gauss-Legendre in r, the periodic trapezoid rule in phi (spectral for
+// the smooth periodic integrand). Built once per model; its order comes from a convergence test.
+class EndFaceQuadrature {
+ public:
+  EndFaceQuadrature(double r1, double r2, int radial_points, int angular_points);
+  double r1() const { return r1_; }
+  double r2() const { return r2_; }
+  // nodes: radius, cos(phi), sin(phi) and weight w_k (sum of w_k = annulus area), in one flat array each
+  const std::vector<double>& radius() const { return radius_; }
+  const std::vector<double>& cos_phi() const { return cos_phi_; }
+  const std::vector<double>& sin_phi() const { return sin_phi_; }
+  const std::vector<double>& weight() const { return weight_; }
+
+ private:
+  double r1_, r2_;
+  std::vector<double> radius_, cos_phi_, sin_phi_, weight_;
+};
+
+struct EndFaceFriction {
+  Eigen::Vector2d force_on_rotor = Eigen::Vector2d::Zero();  // [N] in-plane; the ring gets the opposite
+  double torque_on_rotor = 0;  // [N*m] about the ring centre (z); the ring gets the opposite
+  // [W] <= 0: power of the friction on the relative motion, force . U + torque * dw (heat = -power)
+  double power = 0;
+};
+
+// normal_force F_a [N] >= 0, mu [-], U [m/s], spin_slip dw [rad/s], regularization half-width v_eps [m/s].
+// With in_plane == false the force is zero and the torque is the closed form -T_a SmoothSign(dw R_m, v_eps)
+// at the mean radius R_m = (R_1 + R_2)/2 (the paper's own model of the end face).
+EndFaceFriction EvaluateEndFaceFriction(const EndFaceQuadrature& quadrature, double normal_force, double mu,
+                                        const Eigen::Vector2d& translational_slip, double spin_slip,
+                                        double regularization_velocity, bool in_plane);
+
+// The paper's closed-form end-face torque magnitude T_a [N*m].
+double EndFaceSpinTorque(double normal_force, double mu, double r1, double r2);
+
+}  // namespace tdb
+
+#endif  // TDB_CORE_END_FACE_FRICTION_H_

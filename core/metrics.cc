@@ -1,0 +1,155 @@
+#include "core/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <vector>
+
+#include <unsupported/Eigen/FFT>
+
+namespace tdb {
+
+const char* WhirlStateName(WhirlState state) {
+  switch (state) {
+    case WhirlState::kNoContact:
+      return "no_contact";
+    case WhirlState::kBouncing:
+      return "bouncing";
+    case WhirlState::kSynchronousWhirl:
+      return "synchronous_whirl";
+    case WhirlState::kSubsynchronousWhip:
+      return "subsynchronous_whip";
+    case WhirlState::kSupersynchronousWhirl:
+      return "supersynchronous_whirl";
+    case WhirlState::kBackwardWhirl:
+      return "backward_whirl";
+  }
+  return "unknown";
+}
+
+double DissipatedEnergy::Total() const {
+  double total = 0;
+  for (const auto& [name, value] : Named()) total += value;
+  return total;
+}
+
+std::vector<std::pair<std::string, double>> DissipatedEnergy::Named() const {
+  return {{"contact_damping_radial", contact_damping_radial},
+          {"contact_damping_axial", contact_damping_axial},
+          {"friction_radial", friction_radial},
+          {"friction_end_face", friction_end_face},
+          {"bearing_drag", bearing_drag},
+          {"ball_damping", ball_damping},
+          {"support_damping", support_damping}};
+}
+
+std::vector<std::pair<std::string, double>> NamedScalarMetrics(const DropMetrics& m) {
+  std::vector<std::pair<std::string, double>> named = {
+      {"first_axial_impact_s", m.first_axial_impact_s},
+      {"peak_axial_force_N", m.peak_axial_force_N},
+      {"peak_axial_force_time_s", m.peak_axial_force_time_s},
+      {"peak_radial_force_N", m.peak_radial_force_N},
+      {"peak_radial_force_time_s", m.peak_radial_force_time_s},
+      {"settled_radial_force_N", m.settled_radial_force_N},
+      {"settled_radial_force_min_N", m.settled_radial_force_min_N},
+      {"settled_radial_force_max_N", m.settled_radial_force_max_N},
+      {"orbit_radius_m", m.orbit_radius_m},
+      {"whirl_speed_rad_s", m.whirl_speed_rad_s},
+      {"rotor_speed_rad_s", m.rotor_speed_rad_s},
+      {"ring_speed_rad_s", m.ring_speed_rad_s},
+      {"whirl_ratio", m.whirl_ratio},
+      {"whirl_state", static_cast<double>(static_cast<int>(m.whirl_state))},
+      {"directivity_index", m.directivity_index},
+      {"radial_contact_fraction", m.radial_contact_fraction},
+      {"ring_spinup_time_s", m.ring_spinup_time_s},
+      {"peak_radial_contact_stress_Pa", m.peak_radial_contact_stress_Pa},
+      {"peak_axial_contact_pressure_Pa", m.peak_axial_contact_pressure_Pa},
+      {"peak_contact_stress_Pa", m.peak_contact_stress_Pa},
+      {"energy_residual", m.energy_residual},
+  };
+  for (const auto& [name, value] : m.dissipated_energy.Named()) named.emplace_back("dissipated_energy." + name, value);
+  named.emplace_back("solver.steps", static_cast<double>(m.solver.steps));
+  named.emplace_back("solver.rhs_evaluations", static_cast<double>(m.solver.rhs_evaluations));
+  named.emplace_back("solver.events", static_cast<double>(m.solver.events));
+  named.emplace_back("solver.wall_time_s", m.solver.wall_time_s);
+  return named;
+}
+
+WhirlState ClassifyWhirl(double radial_contact_fraction, double whirl_ratio, double directivity_index) {
+  if (!(radial_contact_fraction > 0)) return WhirlState::kNoContact;
+  if (radial_contact_fraction < 0.9) return WhirlState::kBouncing;
+  // without spin the ratio is undefined: the spectrum's direction decides forward or backward
+  if (!std::isfinite(whirl_ratio))
+    return directivity_index < 0 ? WhirlState::kBackwardWhirl : WhirlState::kSubsynchronousWhip;
+  if (whirl_ratio < 0) return WhirlState::kBackwardWhirl;
+  if (std::abs(whirl_ratio - 1.0) <= 0.03) return WhirlState::kSynchronousWhirl;
+  if (whirl_ratio < 0.97) return WhirlState::kSubsynchronousWhip;
+  return WhirlState::kSupersynchronousWhirl;
+}
+
+void ComputeSettledMetrics(const TimeSeries& series, double settle_fraction, DropMetrics* m) {
+  const std::vector<double>& t = series.Values("t");
+  const std::vector<double>& x = series.Values("x");
+  const std::vector<double>& y = series.Values("y");
+  const std::vector<double>& rotor = series.Values("rotor_speed");
+  const std::vector<double>& ring = series.Values("ring_speed");
+  const std::vector<double>& force = series.Values("radial_force");
+  const std::size_t n = t.size();
+  if (n < 2) return;
+
+  // the settle window: the last settle_fraction of the run
+  const double start = t.back() - settle_fraction * (t.back() - t.front());
+  std::size_t first = 0;
+  while (first + 1 < n && t[first] < start) ++first;
+  const std::size_t count = n - first;
+
+  double force_sum = 0, force_min = force[first], force_max = force[first], radius_sum = 0;
+  double rotor_sum = 0, ring_sum = 0;
+  std::size_t in_contact = 0;
+  for (std::size_t i = first; i < n; ++i) {
+    force_sum += force[i];
+    force_min = std::min(force_min, force[i]);
+    force_max = std::max(force_max, force[i]);
+    radius_sum += std::hypot(x[i], y[i]);
+    rotor_sum += rotor[i];
+    ring_sum += ring[i];
+    if (force[i] > 0) ++in_contact;
+  }
+  m->settled_radial_force_N = force_sum / count;
+  m->settled_radial_force_min_N = force_min;
+  m->settled_radial_force_max_N = force_max;
+  m->orbit_radius_m = radius_sum / count;
+  m->rotor_speed_rad_s = rotor_sum / count;
+  m->ring_speed_rad_s = ring_sum / count;
+  m->radial_contact_fraction = static_cast<double>(in_contact) / count;
+
+  // whirl speed: mean rate of the unwrapped orbit angle (angle steps folded into (-pi, pi])
+  double unwrapped = 0;
+  for (std::size_t i = first + 1; i < n; ++i) {
+    double step = std::atan2(y[i], x[i]) - std::atan2(y[i - 1], x[i - 1]);
+    step = std::remainder(step, 2.0 * kPi);
+    unwrapped += step;
+  }
+  const double span = t.back() - t[first];
+  m->whirl_speed_rad_s = span > 0 ? unwrapped / span : 0.0;
+  m->whirl_ratio = m->rotor_speed_rad_s != 0 ? m->whirl_speed_rad_s / m->rotor_speed_rad_s : kNotApplicable;
+
+  // directivity: forward vs backward power of the full spectrum of x + i y (mean removed)
+  std::vector<std::complex<double>> orbit(count), spectrum;
+  std::complex<double> mean = 0;
+  for (std::size_t i = 0; i < count; ++i) mean += std::complex<double>(x[first + i], y[first + i]);
+  mean /= static_cast<double>(count);
+  for (std::size_t i = 0; i < count; ++i) orbit[i] = std::complex<double>(x[first + i], y[first + i]) - mean;
+  Eigen::FFT<double> fft;
+  fft.fwd(spectrum, orbit);
+  double forward = 0, backward = 0;
+  for (std::size_t k = 1; k < count; ++k) {
+    const double power = std::norm(spectrum[k]);
+    if (2 * k < count) forward += power;
+    else if (2 * k > count) backward += power;
+  }
+  m->directivity_index = forward + backward > 0 ? (forward - backward) / (forward + backward) : kNotApplicable;
+  m->whirl_state = ClassifyWhirl(m->radial_contact_fraction, m->whirl_ratio, m->directivity_index);
+}
+
+}  // namespace tdb

@@ -1,0 +1,92 @@
+// The summary of one drop (MODEL §8), with the metric names of INTERFACE.md.
+#ifndef TDB_CORE_METRICS_H_
+#define TDB_CORE_METRICS_H_
+
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/parameters.h"
+#include "core/time_series.h"
+
+namespace tdb {
+
+inline constexpr double kNotApplicable = std::numeric_limits<double>::quiet_NaN();  // written as JSON null
+
+enum class WhirlState {
+  kNoContact,              // no radial contact in the settle window
+  kBouncing,               // radial contact fraction < 0.9
+  kSynchronousWhirl,       // forward, |whirl ratio - 1| <= 0.03: dry-friction whirl
+  kSubsynchronousWhip,     // forward, whirl ratio < 0.97: dry-friction whip
+  kSupersynchronousWhirl,  // forward, whirl ratio > 1.03 (not in the paper; reported rather than forced)
+  kBackwardWhirl,          // whirl against the spin
+};
+const char* WhirlStateName(WhirlState state);  // "no_contact", "bouncing", "synchronous_whirl", ...
+
+// Work done by each dissipative mechanism since t = 0 [J] (MODEL §6).
+struct DissipatedEnergy {
+  double contact_damping_radial = 0;
+  double contact_damping_axial = 0;
+  double friction_radial = 0;
+  double friction_end_face = 0;
+  double bearing_drag = 0;
+  double ball_damping = 0;
+  double support_damping = 0;
+  double Total() const;
+  // (name, value) in a fixed order, names as in summary.json
+  std::vector<std::pair<std::string, double>> Named() const;
+};
+
+struct SolverStatistics {
+  long steps = 0;
+  long rhs_evaluations = 0;
+  long jacobian_evaluations = 0;
+  long newton_iterations = 0;
+  long newton_convergence_failures = 0;
+  long error_test_failures = 0;
+  long events = 0;  // root returns (contact onset, separation, clip)
+  double wall_time_s = 0;
+};
+
+struct DropMetrics {
+  double first_axial_impact_s = kNotApplicable;      // [s] first axial contact onset
+  double peak_axial_force_N = 0;                     // [N] largest axial contact force (every internal step)
+  double peak_axial_force_time_s = kNotApplicable;   // [s]
+  double peak_radial_force_N = 0;                    // [N]
+  double peak_radial_force_time_s = kNotApplicable;  // [s]
+  double settled_radial_force_N = 0;                 // [N] mean over the settle window
+  double settled_radial_force_min_N = 0;             // [N] band over the settle window
+  double settled_radial_force_max_N = 0;             // [N]
+  double orbit_radius_m = 0;                         // [m] mean |journal centre| over the settle window
+  double whirl_speed_rad_s = 0;    // [rad/s] mean rate of the unwrapped orbit angle over the settle window
+  double rotor_speed_rad_s = 0;    // [rad/s] mean rotor spin over the settle window
+  double ring_speed_rad_s = 0;     // [rad/s] mean inner-ring spin over the settle window
+  double whirl_ratio = kNotApplicable;  // [-] whirl speed / rotor speed
+  WhirlState whirl_state = WhirlState::kNoContact;
+  double directivity_index = kNotApplicable;  // [-] (P_fwd - P_bwd)/(P_fwd + P_bwd) of the full spectrum of x + iy
+  double radial_contact_fraction = 0;         // [-] share of settle-window samples in radial contact
+  double ring_spinup_time_s = kNotApplicable;  // [s] from the first axial impact to ring speed >= 95 % rotor speed
+  double peak_radial_contact_stress_Pa = 0;    // [Pa] Hertz line contact at the peak radial force
+  double peak_axial_contact_pressure_Pa = 0;   // [Pa] mean end-face pressure at the peak axial force
+  double peak_contact_stress_Pa = 0;           // [Pa] the larger of the two above
+  DissipatedEnergy dissipated_energy;          // [J] at the end of the run
+  double energy_residual = 0;  // [-] max over output times of |E + W - E(0)| / E(0)
+  SolverStatistics solver;
+};
+
+// Every scalar metric by its summary.json name (whirl_state as its index; dissipated energy as
+// "dissipated_energy.<mechanism>"; solver statistics as "solver.<name>"), for objectives and tables.
+std::vector<std::pair<std::string, double>> NamedScalarMetrics(const DropMetrics& metrics);
+
+// Classification of the settled orbit (MODEL §8) from the settle-window whirl ratio, directivity and contact
+// fraction. Exposed for unit tests on synthetic orbits.
+WhirlState ClassifyWhirl(double radial_contact_fraction, double whirl_ratio, double directivity_index);
+
+// Settle-window analysis of a time series with channels t, x, y, rotor_speed, ring_speed, radial_force:
+// fills the settled_*, orbit, whirl, directivity and contact-fraction metrics of `metrics`.
+void ComputeSettledMetrics(const TimeSeries& series, double settle_fraction, DropMetrics* metrics);
+
+}  // namespace tdb
+
+#endif  // TDB_CORE_METRICS_H_

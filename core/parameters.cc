@@ -1,0 +1,208 @@
+#include "core/parameters.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace tdb {
+namespace {
+
+// "KEY: must be RULE, got VALUE UNIT" in SI; the edge adds the file location.
+ParameterProblem Problem(const std::string& key, const std::string& rule, double value, const char* unit) {
+  std::ostringstream out;
+  out.precision(6);
+  out << "must be " << rule << ", got " << value << (unit[0] ? " " : "") << unit;
+  return {key, out.str()};
+}
+
+std::string Fmt(double v) {
+  std::ostringstream out;
+  out.precision(6);
+  out << v;
+  return out.str();
+}
+
+#define TDB_REQUIRE(cond, key, rule, value, unit) \
+  if (!(cond)) return Problem(key, rule, value, unit)
+
+std::optional<ParameterProblem> FindMaterialProblem(const std::string& prefix, const MaterialParameters& m) {
+  TDB_REQUIRE(m.elastic_modulus > 0, prefix + ".elastic_modulus", "> 0", m.elastic_modulus, "Pa");
+  TDB_REQUIRE(m.poisson_ratio >= 0 && m.poisson_ratio < 0.5, prefix + ".poisson_ratio", "in [0, 0.5)",
+              m.poisson_ratio, "");
+  TDB_REQUIRE(m.thermal_conductivity > 0, prefix + ".thermal_conductivity", "> 0", m.thermal_conductivity,
+              "W/(m*K)");
+  TDB_REQUIRE(m.specific_heat > 0, prefix + ".specific_heat", "> 0", m.specific_heat, "J/(kg*K)");
+  TDB_REQUIRE(m.density > 0, prefix + ".density", "> 0", m.density, "kg/m^3");
+  TDB_REQUIRE(m.thermal_expansion >= 0, prefix + ".thermal_expansion", ">= 0", m.thermal_expansion, "1/K");
+  return std::nullopt;
+}
+
+std::optional<ParameterProblem> FindSurfaceProblem(const std::string& prefix, const ContactSurfaceParameters& s) {
+  TDB_REQUIRE(s.stiffness > 0, prefix + ".stiffness", "> 0", s.stiffness, "N/m^n");
+  TDB_REQUIRE(s.exponent >= 1.0 && s.exponent <= 3.0, prefix + ".exponent", "in [1, 3]", s.exponent, "");
+  if (s.kappa) TDB_REQUIRE(*s.kappa >= 0, prefix + ".kappa", ">= 0", *s.kappa, "s/m");
+  TDB_REQUIRE(s.damping >= 0, prefix + ".damping", ">= 0", s.damping, "N*s/m");
+  return std::nullopt;
+}
+
+}  // namespace
+
+double JournalRadius(const TdbParameters& tdb) { return 0.5 * tdb.bore_diameter - tdb.radial_clearance; }
+double EndFaceInnerRadius(const TdbParameters& tdb) { return 0.5 * tdb.bore_diameter; }
+double EndFaceOuterRadius(const TdbParameters& tdb) { return 0.5 * tdb.end_face_outer_diameter; }
+
+std::optional<ParameterProblem> FindProblem(const ModelParameters& p) {
+  const RotorParameters& r = p.rotor;
+  TDB_REQUIRE(r.mass > 0, "rotor.mass", "> 0", r.mass, "kg");
+  TDB_REQUIRE(r.polar_inertia > 0, "rotor.polar_inertia", "> 0", r.polar_inertia, "kg*m^2");
+  TDB_REQUIRE(r.eccentricity >= 0, "rotor.eccentricity", ">= 0", r.eccentricity, "m");
+  TDB_REQUIRE(r.drop_speed >= 0, "rotor.drop_speed", ">= 0", r.drop_speed, "rad/s");
+
+  const TdbParameters& t = p.tdb;
+  TDB_REQUIRE(t.bore_diameter > 0, "tdb.bore_diameter", "> 0", t.bore_diameter, "m");
+  TDB_REQUIRE(t.outer_diameter > t.bore_diameter, "tdb.outer_diameter",
+              "larger than tdb.bore_diameter (" + Fmt(t.bore_diameter) + " m)", t.outer_diameter, "m");
+  TDB_REQUIRE(t.pitch_diameter > t.bore_diameter && t.pitch_diameter < t.outer_diameter, "tdb.pitch_diameter",
+              "between tdb.bore_diameter and tdb.outer_diameter (" + Fmt(t.bore_diameter) + " .. " +
+                  Fmt(t.outer_diameter) + " m)",
+              t.pitch_diameter, "m");
+  TDB_REQUIRE(t.end_face_outer_diameter > t.bore_diameter && t.end_face_outer_diameter <= t.outer_diameter,
+              "tdb.end_face_outer_diameter",
+              "larger than tdb.bore_diameter and at most tdb.outer_diameter (" + Fmt(t.bore_diameter) + " .. " +
+                  Fmt(t.outer_diameter) + " m)",
+              t.end_face_outer_diameter, "m");
+  TDB_REQUIRE(t.width > 0, "tdb.width", "> 0", t.width, "m");
+  TDB_REQUIRE(t.radial_clearance > 0 && t.radial_clearance < 0.5 * t.bore_diameter, "tdb.radial_clearance",
+              "> 0 and below the bore radius (" + Fmt(0.5 * t.bore_diameter) + " m)", t.radial_clearance, "m");
+  TDB_REQUIRE(t.axial_clearance > 0, "tdb.axial_clearance", "> 0", t.axial_clearance, "m");
+  TDB_REQUIRE(t.inner_ring_mass > 0, "tdb.inner_ring_mass", "> 0", t.inner_ring_mass, "kg");
+  TDB_REQUIRE(t.outer_ring_mass > 0, "tdb.outer_ring_mass", "> 0", t.outer_ring_mass, "kg");
+  if (t.inner_ring_inertia)
+    TDB_REQUIRE(*t.inner_ring_inertia > 0, "tdb.inner_ring_inertia", "> 0", *t.inner_ring_inertia, "kg*m^2");
+
+  const BallSetParameters& b = t.balls;
+  TDB_REQUIRE(b.radial_stiffness > 0, "tdb.balls.radial_stiffness", "> 0", b.radial_stiffness, "N/m");
+  TDB_REQUIRE(b.radial_damping >= 0, "tdb.balls.radial_damping", ">= 0", b.radial_damping, "N*s/m");
+  TDB_REQUIRE(b.axial_stiffness > 0, "tdb.balls.axial_stiffness", "> 0", b.axial_stiffness, "N/m");
+  TDB_REQUIRE(b.axial_damping >= 0, "tdb.balls.axial_damping", ">= 0", b.axial_damping, "N*s/m");
+  TDB_REQUIRE(b.count >= 3, "tdb.balls.count", ">= 3", b.count, "");
+  TDB_REQUIRE(b.diameter > 0 && b.diameter < 0.5 * (t.outer_diameter - t.bore_diameter), "tdb.balls.diameter",
+              "> 0 and below the ring section (" + Fmt(0.5 * (t.outer_diameter - t.bore_diameter)) + " m)",
+              b.diameter, "m");
+  TDB_REQUIRE(b.contact_angle > 0 && b.contact_angle < 0.5 * kPi, "tdb.balls.contact_angle", "in (0, pi/2)",
+              b.contact_angle, "rad");
+  if (b.static_load_rating)
+    TDB_REQUIRE(*b.static_load_rating > 0, "tdb.balls.static_load_rating", "> 0", *b.static_load_rating, "N");
+  if (b.hertz_constant)
+    TDB_REQUIRE(*b.hertz_constant > 0, "tdb.balls.hertz_constant", "> 0", *b.hertz_constant, "N/m^1.5");
+
+  const SupportParameters& s = t.support;
+  TDB_REQUIRE(s.radial_stiffness > 0, "tdb.support.radial_stiffness", "> 0", s.radial_stiffness, "N/m");
+  TDB_REQUIRE(s.radial_damping >= 0, "tdb.support.radial_damping", ">= 0", s.radial_damping, "N*s/m");
+  TDB_REQUIRE(s.axial_stiffness > 0, "tdb.support.axial_stiffness", "> 0", s.axial_stiffness, "N/m");
+  TDB_REQUIRE(s.axial_damping >= 0, "tdb.support.axial_damping", ">= 0", s.axial_damping, "N*s/m");
+
+  const DragParameters& d = t.drag;
+  TDB_REQUIRE(d.friction >= 0, "tdb.drag.friction", ">= 0", d.friction, "");
+  TDB_REQUIRE(d.f0 >= 0, "tdb.drag.f0", ">= 0", d.f0, "");
+  TDB_REQUIRE(d.viscosity >= 0, "tdb.drag.viscosity", ">= 0", d.viscosity, "m^2/s");
+  TDB_REQUIRE(d.regularization_speed > 0, "tdb.drag.regularization_speed", "> 0", d.regularization_speed,
+              "rad/s");
+
+  const ContactParameters& c = p.contact;
+  TDB_REQUIRE(c.friction >= 0, "contact.friction", ">= 0", c.friction, "");
+  TDB_REQUIRE(c.kappa >= 0, "contact.kappa", ">= 0", c.kappa, "s/m");
+  TDB_REQUIRE(c.restitution > 0 && c.restitution <= 1, "contact.restitution", "in (0, 1]", c.restitution, "");
+  TDB_REQUIRE(c.regularization_velocity > 0, "contact.regularization_velocity", "> 0", c.regularization_velocity,
+              "m/s");
+  if (auto problem = FindSurfaceProblem("contact.radial", c.radial)) return problem;
+  if (auto problem = FindSurfaceProblem("contact.axial", c.axial)) return problem;
+
+  if (auto problem = FindMaterialProblem("materials.rotor", p.materials.rotor)) return problem;
+  if (auto problem = FindMaterialProblem("materials.ring", p.materials.ring)) return problem;
+  if (auto problem = FindMaterialProblem("materials.ball", p.materials.ball)) return problem;
+  TDB_REQUIRE(p.materials.allowable_contact_stress > 0, "materials.allowable_contact_stress", "> 0",
+              p.materials.allowable_contact_stress, "Pa");
+
+  const ThermalParameters& th = p.thermal;
+  TDB_REQUIRE(th.ambient_temperature > 0, "thermal.ambient_temperature", "> 0 K", th.ambient_temperature, "K");
+  if (th.rubbing_heat_to_ring)
+    TDB_REQUIRE(*th.rubbing_heat_to_ring >= 0 && *th.rubbing_heat_to_ring <= 1, "thermal.rubbing_heat_to_ring",
+                "in [0, 1]", *th.rubbing_heat_to_ring, "");
+
+  TDB_REQUIRE(p.environment.gravity >= 0, "environment.gravity", ">= 0", p.environment.gravity, "m/s^2");
+  return std::nullopt;
+}
+
+std::optional<ParameterProblem> FindProblem(const SimulationOptions& o) {
+  TDB_REQUIRE(o.duration > 0, "simulation.duration", "> 0", o.duration, "s");
+  TDB_REQUIRE(o.output_interval > 0 && o.output_interval <= o.duration, "simulation.output_interval",
+              "> 0 and at most simulation.duration (" + Fmt(o.duration) + " s)", o.output_interval, "s");
+  TDB_REQUIRE(o.relative_tolerance > 0 && o.relative_tolerance <= 1e-2, "simulation.relative_tolerance",
+              "in (0, 1e-2]", o.relative_tolerance, "");
+  TDB_REQUIRE(o.settle_fraction > 0 && o.settle_fraction <= 1, "simulation.settle_fraction", "in (0, 1]",
+              o.settle_fraction, "");
+  TDB_REQUIRE(o.max_steps > 0, "simulation.max_steps", "> 0", static_cast<double>(o.max_steps), "");
+  return std::nullopt;
+}
+
+#undef TDB_REQUIRE
+
+namespace {
+
+// Combined contact modulus E* of two bodies: 1/E* = (1 - nu1^2)/E1 + (1 - nu2^2)/E2.
+double CombinedModulus(const MaterialParameters& a, const MaterialParameters& b) {
+  return 1.0 / ((1 - a.poisson_ratio * a.poisson_ratio) / a.elastic_modulus +
+                (1 - b.poisson_ratio * b.poisson_ratio) / b.elastic_modulus);
+}
+
+}  // namespace
+
+ModelParameters ResolveDerivedDefaults(const ModelParameters& model) {
+  ModelParameters p = model;
+  TdbParameters& t = p.tdb;
+  const double r1 = EndFaceInnerRadius(t);
+  const double r2 = EndFaceOuterRadius(t);
+
+  // thick ring between bore and end-face (shoulder) radius: J = m (R_1^2 + R_2^2) / 2
+  if (!t.inner_ring_inertia) t.inner_ring_inertia = 0.5 * t.inner_ring_mass * (r1 * r1 + r2 * r2);
+
+  BallSetParameters& b = t.balls;
+  const double dw_mm = b.diameter * 1e3;
+  if (!b.static_load_rating) {
+    // ISO 76: C0 = f0 i Z Dw^2 cos(alpha) [N, mm], one row (i = 1); f0 of the ISO 76 table for radial and
+    // angular-contact ball bearings, linear in gamma = Dw cos(alpha) / Dpw up to gamma ~ 0.09 (14.7 at 0,
+    // +2 per 0.01), capped at its 16.5 peak.
+    const double gamma = b.diameter * std::cos(b.contact_angle) / t.pitch_diameter;
+    const double f0 = std::min(14.7 + 200.0 * gamma, 16.5);
+    b.static_load_rating = f0 * 1.0 * b.count * dw_mm * dw_mm * std::cos(b.contact_angle);
+  }
+  if (!b.hertz_constant) {
+    // Palmgren's point-contact approach for steel on steel, delta = 4.36e-4 Q^(2/3) Dw^(-1/3) [mm, N], i.e.
+    // Q = 1.099e5 Dw^(1/2) delta^(3/2) per contact; inner and outer contact in series halve the approach
+    // (factor 2^-1.5); scaled by E* of the hybrid pair (ring steel on Si3N4) over E* of steel on steel
+    // (114 GPa); summed over the Z balls. Converted from N/mm^1.5 to N/m^1.5 (factor 1e4.5).
+    const double per_contact = 1.099e5 * std::sqrt(dw_mm);
+    const double series = per_contact / std::pow(2.0, 1.5);
+    const double steel = 208e9 / (2.0 * (1 - 0.3 * 0.3));
+    const double hybrid = CombinedModulus(p.materials.ring, p.materials.ball);
+    b.hertz_constant = b.count * series * (hybrid / steel) * std::pow(10.0, 4.5);
+  }
+
+  if (!p.contact.radial.kappa) p.contact.radial.kappa = p.contact.kappa;
+  if (!p.contact.axial.kappa) p.contact.axial.kappa = p.contact.kappa;
+
+  if (!p.thermal.rubbing_heat_to_ring) {
+    // rubbing heat partition by thermal effusivity sqrt(k rho c_p) of the two bodies (Blok's partition for
+    // two semi-infinite bodies in contact)
+    auto effusivity = [](const MaterialParameters& m) {
+      return std::sqrt(m.thermal_conductivity * m.density * m.specific_heat);
+    };
+    const double ring = effusivity(p.materials.ring);
+    const double rotor = effusivity(p.materials.rotor);
+    p.thermal.rubbing_heat_to_ring = ring / (ring + rotor);
+  }
+  return p;
+}
+
+}  // namespace tdb

@@ -1,0 +1,175 @@
+// The model parameters of a rotor drop onto the upper touchdown bearing (TDB), in SI units.
+//
+// Every default is the paper's value (Tables 1 and 2 of ../shared/seed/touchdown-mechanism-paper.md) or the
+// physics brief's (MODEL.md §9), with the reason beside it. Fields carry `// [unit] domain` comments. Values
+// that are derived from others by default (ring inertia, static load rating, Hertz constant, heat split) are
+// std::optional: empty means "derive it", and ResolveDerivedDefaults() fills them in with the stated formula.
+#ifndef TDB_CORE_PARAMETERS_H_
+#define TDB_CORE_PARAMETERS_H_
+
+#include <optional>
+#include <string>
+
+namespace tdb {
+
+inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kRpm = 2.0 * kPi / 60.0;  // [rad/s] per r/min
+
+struct RotorParameters {
+  double mass = 3000.0;                 // [kg] > 0; paper Table 1
+  double polar_inertia = 130.0;         // [kg*m^2] > 0; paper Table 1
+  double eccentricity = 0.02e-3;        // [m] >= 0; mass-centre offset, paper Table 1 (G6.3)
+  double drop_speed = 3000.0 * kRpm;    // [rad/s] >= 0; spin when the magnetic bearings let go (paper §3 case 1)
+};
+
+// Ball set between inner and outer ring, linearized (MODEL §4); the ball complement is not in the paper.
+struct BallSetParameters {
+  double radial_stiffness = 2e9;        // [N/m] > 0; MODEL §9, linearized ball set
+  double radial_damping = 1e3;          // [N*s/m] >= 0; MODEL §9
+  double axial_stiffness = 1e9;         // [N/m] > 0; MODEL §9
+  double axial_damping = 1e3;           // [N*s/m] >= 0; MODEL §9
+  int count = 45;                       // [-] >= 3; estimate: 71938AC (190x260x33) carries ~40-50 balls (MODEL §4)
+  double diameter = 12e-3;              // [m] > 0; estimate: 11-13 mm balls for this section (MODEL §4)
+  double contact_angle = 25.0 * kPi / 180.0;  // [rad] (0, pi/2); "AC" suffix = 25 deg (paper §2.1)
+  // [N] > 0; basic static load rating C0 of one bearing; default: ISO 76 estimate from the complement.
+  std::optional<double> static_load_rating;
+  // [N/m^1.5] > 0; Hertzian load-deflection constant of the ball set for the thermally induced load
+  // (paper §2.3); default: from the complement (Harris), see ResolveDerivedDefaults.
+  std::optional<double> hertz_constant;
+};
+
+// Outer ring to housing (the paper's Figure 2: K_r, C_r, K_a, C_a).
+struct SupportParameters {
+  double radial_stiffness = 8.335e8;    // [N/m] > 0; MODEL §9: series K_eff = 5.26e8 N/m puts sqrt(K_eff/m_r) at 4000 r/min
+  double radial_damping = 5e3;          // [N*s/m] >= 0; MODEL §9
+  double axial_stiffness = 1e9;         // [N/m] > 0; MODEL §9
+  double axial_damping = 3e5;           // [N*s/m] >= 0; MODEL §9: axial bounce dies out after several impacts
+};
+
+enum class DragModel { kPalmgren, kConstantFriction };
+
+// Bearing drag torque on the inner ring (MODEL §4).
+struct DragParameters {
+  DragModel model = DragModel::kPalmgren;
+  double friction = 0.0018;             // [-] >= 0; internal COF for constant_friction, paper Table 1
+  double f0 = 2.0;                      // [-] >= 0; Palmgren lubrication factor: 2 grease single row, 3.3 oil bath
+  double viscosity = 20e-6;             // [m^2/s] >= 0; lubricant kinematic viscosity, MODEL §9 (grease-like)
+  double regularization_speed = 1.0;    // [rad/s] > 0; width of the smooth sign of the drag torque at zero speed
+};
+
+struct TdbParameters {
+  double bore_diameter = 190e-3;        // [m] > 0; inner-ring bore, paper Table 1
+  double outer_diameter = 260e-3;       // [m] > bore; paper Table 1
+  double width = 33e-3;                 // [m] > 0; paper Table 1
+  double pitch_diameter = 225e-3;       // [m] in (bore, outer); 71938 pitch diameter, MODEL §9
+  double end_face_outer_diameter = 210e-3;  // [m] > bore; end-face annulus R_1..R_2 = 95..105 mm, MODEL §9
+  double radial_clearance = 0.3e-3;     // [m] > 0; h_b,r, paper Table 1
+  double axial_clearance = 0.3e-3;      // [m] > 0; h_b,a, paper Table 1
+  double inner_ring_mass = 1.19;        // [kg] > 0; paper Table 1
+  double outer_ring_mass = 1.52;        // [kg] > 0; paper Table 1
+  // [kg*m^2] > 0; default: thick ring m (R_1^2 + R_2^2)/2 between bore and end-face outer radius.
+  std::optional<double> inner_ring_inertia;
+  BallSetParameters balls;
+  SupportParameters support;
+  DragParameters drag;
+};
+
+enum class ContactLaw { kHuntCrossley, kLankaraniNikravesh, kFlores, kLinear };
+enum class SlipVelocityModel { kContactPoint, kPaperLiteral };
+
+// One contact (radial: journal on bore; axial: rotor shoulder on the ring's upper end face).
+struct ContactSurfaceParameters {
+  double stiffness = 5e9;               // [N/m^n] > 0; K of F = K delta^n (...)
+  double exponent = 1.0;                // [-] [1, 3]; n
+  std::optional<double> kappa;          // [s/m] >= 0; Hunt-Crossley kappa; default: ContactParameters::kappa
+  double damping = 0.0;                 // [N*s/m] >= 0; viscous c of the `linear` law only
+};
+
+struct ContactParameters {
+  ContactLaw law = ContactLaw::kHuntCrossley;
+  double friction = 0.15;               // [-] >= 0; mu rotor/inner ring, paper Table 1
+  double kappa = 0.1;                   // [s/m] >= 0; middle of the paper's 0.08-0.2 (MODEL §9)
+  double restitution = 0.9;             // [-] (0, 1]; e for lankarani_nikravesh and flores
+  ContactSurfaceParameters radial{5e9, 1.0, std::nullopt, 0.0};     // MODEL §9: conformal line contact
+  ContactSurfaceParameters axial{2.5e12, 1.5, std::nullopt, 0.0};   // MODEL §9: ~5 um approach under m_r g
+  SlipVelocityModel slip_velocity = SlipVelocityModel::kContactPoint;  // MODEL §3
+  bool end_face_in_plane_friction = true;  // in-plane part of the end-face friction (paper §2.2 integrals)
+  double regularization_velocity = 1e-3;   // [m/s] > 0; half-width of the C1 cubic smooth sign of Coulomb friction
+};
+
+// Table 2 of the paper, plus literature values the paper leaves out (cited at each field).
+struct MaterialParameters {
+  double elastic_modulus;               // [Pa] > 0
+  double poisson_ratio;                 // [-] [0, 0.5)
+  double thermal_conductivity;          // [W/(m*K)] > 0
+  double specific_heat;                 // [J/(kg*K)] > 0
+  double density;                       // [kg/m^3] > 0; not in the paper: handbook value
+  double thermal_expansion;             // [1/K] >= 0; not in the paper: handbook value
+};
+
+struct MaterialsParameters {
+  // carbon steel rotor: paper Table 2; density and expansion: handbook values for plain carbon steel
+  MaterialParameters rotor{210e9, 0.31, 50.0, 480.0, 7850.0, 11.7e-6};
+  // GCr15 (SAE 52100) rings: paper Table 2; 7830 kg/m^3 and 11.5e-6 /K (MODEL §5, handbook)
+  MaterialParameters ring{219e9, 0.30, 40.0, 450.0, 7830.0, 11.5e-6};
+  // Si3N4 balls: paper Table 2; 3200 kg/m^3 and 3.2e-6 /K (MODEL §5, handbook)
+  MaterialParameters ball{310e9, 0.269, 3.5, 800.0, 3200.0, 3.2e-6};
+  // [Pa] > 0; allowable contact stress for the verdict; ISO 76 reference for hardened bearing steel in line
+  // contact. Lower it for a soft (unhardened) journal.
+  double allowable_contact_stress = 4.0e9;
+};
+
+struct ThermalParameters {
+  bool enabled = false;                 // thermal network on/off (MODEL §5; arrives with the thermal issue)
+  double ambient_temperature = 293.15;  // [K] > 0; 20 degC
+  bool expansion_load = true;           // feed the thermally induced load F_th into the drag (paper §2.3)
+  // [-] [0, 1]; share of the rubbing heat that goes into the inner ring; default: by thermal effusivity.
+  std::optional<double> rubbing_heat_to_ring;
+};
+
+struct EnvironmentParameters {
+  double gravity = 9.81;                // [m/s^2] >= 0; along -z
+};
+
+// Everything that defines the physical system of one drop.
+struct ModelParameters {
+  RotorParameters rotor;
+  TdbParameters tdb;
+  ContactParameters contact;
+  MaterialsParameters materials;
+  ThermalParameters thermal;
+  EnvironmentParameters environment;
+};
+
+// How to integrate and summarize one drop.
+struct SimulationOptions {
+  double duration = 1.0;                // [s] > 0; simulated time after the magnetic bearings let go
+  double output_interval = 1e-4;        // [s] > 0, <= duration; grid of the time series (dense output)
+  double relative_tolerance = 1e-6;     // [-] (0, 1e-2]; CVODES rtol; absolute tolerances scale from it
+  double settle_fraction = 0.2;         // [-] (0, 1]; last part of the run over which settled metrics are taken
+  long max_steps = 5000000;             // [-] > 0; integrator step budget for the whole run
+};
+
+// A problem with a parameter set: the dotted key of the study file (e.g. "tdb.radial_clearance") and what is
+// wrong, with the value and the rule, so that the edge can point at the line of the study file.
+struct ParameterProblem {
+  std::string key;
+  std::string message;
+};
+
+// Cross-field and physical-feasibility checks (ranges of single keys are checked at the edge as well, but the
+// core never trusts its caller). Returns the first problem found, or nothing.
+std::optional<ParameterProblem> FindProblem(const ModelParameters& model);
+std::optional<ParameterProblem> FindProblem(const SimulationOptions& options);
+
+// Derived geometry used by the mechanics and the metrics.
+double JournalRadius(const TdbParameters& tdb);       // [m] R_r = bore/2 - c_r (paper §4: R_1 = R_r + h_b,r)
+double EndFaceInnerRadius(const TdbParameters& tdb);  // [m] R_1 = bore/2
+double EndFaceOuterRadius(const TdbParameters& tdb);  // [m] R_2 = end-face outer diameter / 2
+
+// Fill every empty optional with its derived default (formulas documented in parameters.cc).
+ModelParameters ResolveDerivedDefaults(const ModelParameters& model);
+
+}  // namespace tdb
+
+#endif  // TDB_CORE_PARAMETERS_H_
