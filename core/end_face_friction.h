@@ -18,8 +18,22 @@ namespace tdb {
 
 // Tensor quadrature over the annulus: Gauss-Legendre in r, the periodic trapezoid rule in phi (spectral for
 // the smooth periodic integrand). Built once per model; its order comes from a convergence test.
+// EvaluateEndFaceFriction uses it only where it is exact or spectrally converged with few points (the whole
+// annulus inside the regularization band; the slip centre beyond 2000 R_2), and closed forms in complete
+// elliptic integrals elsewhere, where a tensor rule cannot resolve the slip vortex: see end_face_friction.cc.
 class EndFaceQuadrature {
  public:
+  // Default order (convergence study in end_face_friction.cc): 3 radial and 8 angular points integrate the
+  // all-in-band (polynomial, degree 5 in r and 2 in sin(phi)) integrand exactly; beyond 2000 R_2, where the
+  // band's edge may cross the annulus, the error is < 1e-9 of mu F_a.
+  static constexpr int kDefaultRadialPoints = 3;
+  static constexpr int kDefaultAngularPoints = 8;
+  static EndFaceQuadrature Default(double r1, double r2) {
+    return EndFaceQuadrature(r1, r2, kDefaultRadialPoints, kDefaultAngularPoints);
+  }
+
+  // 0 < r1 < r2 [m]; radial_points >= 1; angular_points >= 2, rounded up to an even number (the rule is
+  // used on the half circle, mirrored).
   EndFaceQuadrature(double r1, double r2, int radial_points, int angular_points);
   double r1() const { return r1_; }
   double r2() const { return r2_; }
@@ -29,9 +43,17 @@ class EndFaceQuadrature {
   const std::vector<double>& sin_phi() const { return sin_phi_; }
   const std::vector<double>& weight() const { return weight_; }
 
+  // the same rule factored for the evaluation: radial nodes r_i with weights GL_i r_i (sum = (R_2^2-R_1^2)/2),
+  // and the half-circle angular nodes cos(2 pi j / M), j = 0..M/2, with weights (sum = 2 pi)
+  const std::vector<double>& ring_radius() const { return ring_radius_; }
+  const std::vector<double>& ring_weight() const { return ring_weight_; }
+  const std::vector<double>& half_circle_cos() const { return half_cos_; }
+  const std::vector<double>& half_circle_weight() const { return half_weight_; }
+
  private:
   double r1_, r2_;
   std::vector<double> radius_, cos_phi_, sin_phi_, weight_;
+  std::vector<double> ring_radius_, ring_weight_, half_cos_, half_weight_;
 };
 
 struct EndFaceFriction {

@@ -68,6 +68,15 @@ std::vector<std::pair<std::string, double>> NamedScalarMetrics(const DropMetrics
       {"energy_residual", m.energy_residual},
   };
   for (const auto& [name, value] : m.dissipated_energy.Named()) named.emplace_back("dissipated_energy." + name, value);
+  static const char* kNodes[5] = {"rotor", "inner_ring", "balls", "outer_ring", "housing"};
+  for (int node = 0; node < 5; ++node) {
+    named.emplace_back(std::string("temperature_rise_K.") + kNodes[node], m.temperature_rise_K[node]);
+    named.emplace_back(std::string("max_temperature_K.") + kNodes[node], m.max_temperature_K[node]);
+  }
+  named.emplace_back("inner_ring_heating_rate_K_per_s", m.inner_ring_heating_rate_K_per_s);
+  named.emplace_back("peak_thermal_load_N", m.peak_thermal_load_N);
+  named.emplace_back("thermal_runaway", m.thermal_runaway ? 1.0 : 0.0);
+  named.emplace_back("thermal_runaway_time_s", m.thermal_runaway_time_s);
   named.emplace_back("solver.steps", static_cast<double>(m.solver.steps));
   named.emplace_back("solver.rhs_evaluations", static_cast<double>(m.solver.rhs_evaluations));
   named.emplace_back("solver.events", static_cast<double>(m.solver.events));
@@ -150,6 +159,19 @@ void ComputeSettledMetrics(const TimeSeries& series, double settle_fraction, Dro
   }
   m->directivity_index = forward + backward > 0 ? (forward - backward) / (forward + backward) : kNotApplicable;
   m->whirl_state = ClassifyWhirl(m->radial_contact_fraction, m->whirl_ratio, m->directivity_index);
+
+  // inner-ring heating rate: least-squares slope of its temperature over the settle window
+  if (const Channel* ring_temperature = series.Find("T_inner_ring")) {
+    double mean_t = 0, mean_temp = 0;
+    for (std::size_t i = first; i < n; ++i) mean_t += t[i], mean_temp += ring_temperature->values[i];
+    mean_t /= count, mean_temp /= count;
+    double stt = 0, sty = 0;
+    for (std::size_t i = first; i < n; ++i) {
+      stt += (t[i] - mean_t) * (t[i] - mean_t);
+      sty += (t[i] - mean_t) * (ring_temperature->values[i] - mean_temp);
+    }
+    m->inner_ring_heating_rate_K_per_s = stt > 0 ? sty / stt : kNotApplicable;
+  }
 }
 
 }  // namespace tdb

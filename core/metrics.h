@@ -2,6 +2,7 @@
 #ifndef TDB_CORE_METRICS_H_
 #define TDB_CORE_METRICS_H_
 
+#include <array>
 #include <limits>
 #include <string>
 #include <utility>
@@ -71,6 +72,15 @@ struct DropMetrics {
   double peak_axial_contact_pressure_Pa = 0;   // [Pa] mean end-face pressure at the peak axial force
   double peak_contact_stress_Pa = 0;           // [Pa] the larger of the two above
   DissipatedEnergy dissipated_energy;          // [J] at the end of the run
+  // thermal (MODEL §5, §8), per node in ThermalNode order; NaN when the thermal model is off
+  std::array<double, 5> temperature_rise_K{kNotApplicable, kNotApplicable, kNotApplicable, kNotApplicable,
+                                           kNotApplicable};  // [K] max over the run of T - T_ambient
+  std::array<double, 5> max_temperature_K{kNotApplicable, kNotApplicable, kNotApplicable, kNotApplicable,
+                                          kNotApplicable};  // [K]
+  double inner_ring_heating_rate_K_per_s = kNotApplicable;  // [K/s] least-squares slope over the settle window
+  double peak_thermal_load_N = kNotApplicable;              // [N] largest thermally induced load F_th
+  bool thermal_runaway = false;             // see DetectThermalRunaway in simulation.cc
+  double thermal_runaway_time_s = kNotApplicable;  // [s] when it was detected
   double energy_residual = 0;  // [-] max over output times of |E + W - E(0)| / E(0)
   SolverStatistics solver;
 };
@@ -83,8 +93,9 @@ std::vector<std::pair<std::string, double>> NamedScalarMetrics(const DropMetrics
 // fraction. Exposed for unit tests on synthetic orbits.
 WhirlState ClassifyWhirl(double radial_contact_fraction, double whirl_ratio, double directivity_index);
 
-// Settle-window analysis of a time series with channels t, x, y, rotor_speed, ring_speed, radial_force:
-// fills the settled_*, orbit, whirl, directivity and contact-fraction metrics of `metrics`.
+// Settle-window analysis of a time series with channels t, x, y, rotor_speed, ring_speed, radial_force (and
+// T_inner_ring when the thermal model is on): fills the settled_*, orbit, whirl, directivity, contact-fraction
+// and heating-rate metrics of `metrics`.
 void ComputeSettledMetrics(const TimeSeries& series, double settle_fraction, DropMetrics* metrics);
 
 }  // namespace tdb

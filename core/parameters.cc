@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace tdb {
 namespace {
@@ -129,6 +130,27 @@ std::optional<ParameterProblem> FindProblem(const ModelParameters& p) {
   if (th.rubbing_heat_to_ring)
     TDB_REQUIRE(*th.rubbing_heat_to_ring >= 0 && *th.rubbing_heat_to_ring <= 1, "thermal.rubbing_heat_to_ring",
                 "in [0, 1]", *th.rubbing_heat_to_ring, "");
+  if (th.bearing_heat_to_balls)
+    TDB_REQUIRE(*th.bearing_heat_to_balls >= 0 && *th.bearing_heat_to_balls <= 1, "thermal.bearing_heat_to_balls",
+                "in [0, 1]", *th.bearing_heat_to_balls, "");
+  TDB_REQUIRE(th.rotor_node_length > 0, "thermal.rotor_node_length", "> 0", th.rotor_node_length, "m");
+  TDB_REQUIRE(th.housing_mass > 0, "thermal.housing_mass", "> 0", th.housing_mass, "kg");
+  TDB_REQUIRE(th.housing_area > 0, "thermal.housing_area", "> 0", th.housing_area, "m^2");
+  TDB_REQUIRE(th.housing_convection >= 0, "thermal.housing_convection", ">= 0", th.housing_convection, "W/(m^2*K)");
+  TDB_REQUIRE(th.contact_conductance > 0, "thermal.contact_conductance", "> 0", th.contact_conductance, "W/(m^2*K)");
+  TDB_REQUIRE(th.ball_contact_radius > 0, "thermal.ball_contact_radius", "> 0", th.ball_contact_radius, "m");
+  TDB_REQUIRE(th.runaway_temperature > th.ambient_temperature, "thermal.runaway_temperature",
+              "above thermal.ambient_temperature (" + Fmt(th.ambient_temperature) + " K)", th.runaway_temperature, "K");
+  {
+    const ThermalResistanceOverrides& r = th.resistance;
+    const std::pair<const char*, const std::optional<double>*> paths[] = {
+        {"thermal.resistance.rotor_ring", &r.rotor_ring},       {"thermal.resistance.ring_balls", &r.ring_balls},
+        {"thermal.resistance.balls_outer", &r.balls_outer},     {"thermal.resistance.outer_housing", &r.outer_housing},
+        {"thermal.resistance.housing_ambient", &r.housing_ambient}, {"thermal.resistance.rotor_shaft", &r.rotor_shaft},
+        {"thermal.resistance.rotor_ambient", &r.rotor_ambient}, {"thermal.resistance.ring_ambient", &r.ring_ambient}};
+    for (const auto& [key, value] : paths)
+      if (*value) TDB_REQUIRE(**value > 0, key, "> 0 (use a large value to cut a path)", **value, "K/W");
+  }
 
   TDB_REQUIRE(p.environment.gravity >= 0, "environment.gravity", ">= 0", p.environment.gravity, "m/s^2");
   return std::nullopt;
@@ -154,6 +176,11 @@ namespace {
 double CombinedModulus(const MaterialParameters& a, const MaterialParameters& b) {
   return 1.0 / ((1 - a.poisson_ratio * a.poisson_ratio) / a.elastic_modulus +
                 (1 - b.poisson_ratio * b.poisson_ratio) / b.elastic_modulus);
+}
+
+// Thermal effusivity sqrt(k rho c_p) [W s^0.5/(m^2 K)]: how two bodies in sliding contact share its heat.
+double Effusivity(const MaterialParameters& m) {
+  return std::sqrt(m.thermal_conductivity * m.density * m.specific_heat);
 }
 
 }  // namespace
@@ -195,12 +222,15 @@ ModelParameters ResolveDerivedDefaults(const ModelParameters& model) {
   if (!p.thermal.rubbing_heat_to_ring) {
     // rubbing heat partition by thermal effusivity sqrt(k rho c_p) of the two bodies (Blok's partition for
     // two semi-infinite bodies in contact)
-    auto effusivity = [](const MaterialParameters& m) {
-      return std::sqrt(m.thermal_conductivity * m.density * m.specific_heat);
-    };
-    const double ring = effusivity(p.materials.ring);
-    const double rotor = effusivity(p.materials.rotor);
+    const double ring = Effusivity(p.materials.ring);
+    const double rotor = Effusivity(p.materials.rotor);
     p.thermal.rubbing_heat_to_ring = ring / (ring + rotor);
+  }
+  if (!p.thermal.bearing_heat_to_balls) {
+    // drag heat is made at the ball/raceway contacts: the same partition between Si3N4 ball and GCr15 race
+    const double ball = Effusivity(p.materials.ball);
+    const double race = Effusivity(p.materials.ring);
+    p.thermal.bearing_heat_to_balls = ball / (ball + race);
   }
   return p;
 }

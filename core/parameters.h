@@ -119,12 +119,35 @@ struct MaterialsParameters {
   double allowable_contact_stress = 4.0e9;
 };
 
+// Fixed values for the paths of the heat network [K/W], where a study overrides the formula (ThermalNetwork
+// documents each formula). Empty: computed from geometry, materials and, for convection, the surface speed.
+struct ThermalResistanceOverrides {
+  std::optional<double> rotor_ring;       // rotor journal to inner ring through the contact
+  std::optional<double> ring_balls;       // inner ring to balls (ball/raceway contact constriction)
+  std::optional<double> balls_outer;      // balls to outer ring
+  std::optional<double> outer_housing;    // outer ring to housing through the fit
+  std::optional<double> housing_ambient;  // housing to ambient air (natural convection)
+  std::optional<double> rotor_shaft;      // journal region to the rest of the rotor (a 3000 kg sink at ambient)
+  std::optional<double> rotor_ambient;    // journal surface to air (rotating cylinder)
+  std::optional<double> ring_ambient;     // inner-ring faces to air (rotating)
+};
+
 struct ThermalParameters {
-  bool enabled = false;                 // thermal network on/off (MODEL §5; arrives with the thermal issue)
+  bool enabled = true;                  // thermal network on/off (MODEL §5)
   double ambient_temperature = 293.15;  // [K] > 0; 20 degC
   bool expansion_load = true;           // feed the thermally induced load F_th into the drag (paper §2.3)
   // [-] [0, 1]; share of the rubbing heat that goes into the inner ring; default: by thermal effusivity.
   std::optional<double> rubbing_heat_to_ring;
+  // [-] [0, 1]; share of the bearing's drag heat that goes into the balls; default: by thermal effusivity.
+  std::optional<double> bearing_heat_to_balls;
+  double rotor_node_length = 33e-3;     // [m] > 0; axial length of the rotor's journal region node (bearing width)
+  double housing_mass = 20.0;           // [kg] > 0; not in the paper: estimate for a steel bearing housing
+  double housing_area = 0.15;           // [m^2] > 0; not in the paper: housing surface to air, estimate
+  double housing_convection = 10.0;     // [W/(m^2*K)] >= 0; natural convection in still air (handbook 5-25)
+  double contact_conductance = 5000.0;  // [W/(m^2*K)] > 0; steel-on-steel contact conductance (handbook 1e3-1e5)
+  double ball_contact_radius = 0.5e-3;  // [m] > 0; radius of one ball/raceway contact patch, estimate at ~1 kN
+  double runaway_temperature = 423.15;  // [K] > ambient; 150 degC: limit of dimensional stability of GCr15
+  ThermalResistanceOverrides resistance;
 };
 
 struct EnvironmentParameters {
@@ -145,7 +168,9 @@ struct ModelParameters {
 struct SimulationOptions {
   double duration = 1.0;                // [s] > 0; simulated time after the magnetic bearings let go
   double output_interval = 1e-4;        // [s] > 0, <= duration; grid of the time series (dense output)
-  double relative_tolerance = 1e-6;     // [-] (0, 1e-2]; CVODES rtol; absolute tolerances scale from it
+  // [-] (0, 1e-2]; CVODES rtol; absolute tolerances scale from it. 1e-4 from the convergence study: against
+  // 1e-6 every headline metric of both paper cases moves < 0.2 % (README, "Numerics").
+  double relative_tolerance = 1e-4;
   double settle_fraction = 0.2;         // [-] (0, 1]; last part of the run over which settled metrics are taken
   long max_steps = 5000000;             // [-] > 0; integrator step budget for the whole run
 };

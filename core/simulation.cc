@@ -3,6 +3,7 @@
 // dissipated work as CVODES quadratures (MODEL §6), and output on a fixed grid by dense output (CVodeGetDky).
 #include "core/simulation.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -22,22 +23,24 @@
 namespace tdb {
 namespace {
 
-// The Newton system of BDF, M = I - gamma J, solved through its structure: with y = (q, v), q' = P v for the
-// ten positions (P picks their rates; the ring spin has no position state) and v' = a(q, v), eliminating dq
-// leaves the 11 x 11 system (I - gamma B - gamma^2 A P) dv = r_v + gamma A r_q, dq = r_q + gamma P dv,
-// A = da/dq, B = da/dv. One small LU instead of the dense 21 x 21 (MODEL §7: the linear algebra was three
-// quarters of the time).
-constexpr int kPositions = kVx;                 // q = y[0 .. 9]
-constexpr int kRates = kStateSize - kPositions;  // v = y[10 .. 20]
+// The Newton system of BDF, M = I - gamma J, solved through its structure. With the mechanical state
+// (q, v), q' = P v for the ten positions (P picks their rates; the ring spin has no position state) and
+// v' = a(q, v), eliminating dq leaves the 11 x 11 system (I - gamma B - gamma^2 A P) dv = r_v + gamma A r_q,
+// dq = r_q + gamma P dv, with A = da/dq, B = da/dv. The temperatures form their own 5 x 5 block (the Jacobian
+// leaves out the weak couplings between heat and mechanics, see TouchdownModel::Jacobian). Two small LUs
+// instead of the dense 26 x 26 (MODEL §7: the dense linear algebra was three quarters of the time).
+constexpr int kPositions = kVx;                        // q = y[0 .. 9]
+constexpr int kRates = kFirstTemperature - kPositions;  // v = y[10 .. 20]
 using RateMatrix = Eigen::Matrix<double, kRates, kRates>;
+using ThermalMatrix = Eigen::Matrix<double, kThermalNodes, kThermalNodes>;
 
-// Index into v of the rate of each position q_k.
 // Index into v of the rate of position q_k (the ring spin omega_b sits between the inner and outer ring rates).
 constexpr int RateOfPosition(int k) { return k <= kZi ? k : k + 1; }
 
 struct NewtonSystem {
   Eigen::Matrix<double, kStateSize, kStateSize> jacobian;  // the last J evaluated (kept while CVODES reuses it)
   Eigen::PartialPivLU<RateMatrix> lu;
+  Eigen::PartialPivLU<ThermalMatrix> thermal_lu;
   double gamma = 0;
   long jacobian_evaluations = 0;
 };
@@ -86,6 +89,8 @@ int NewtonLinearSystem(sunrealtype /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix
     RateMatrix reduced = RateMatrix::Identity() - gamma * b;
     for (int k = 0; k < kPositions; ++k) reduced.col(RateOfPosition(k)) -= gamma * gamma * a.col(k);
     n.lu.compute(reduced);
+    n.thermal_lu.compute(ThermalMatrix::Identity() -
+                         gamma * n.jacobian.block<kThermalNodes, kThermalNodes>(kFirstTemperature, kFirstTemperature));
     n.gamma = gamma;
     return 0;
   } catch (...) {
@@ -108,6 +113,8 @@ int NewtonSolverSolve(SUNLinearSolver solver, SUNMatrix, N_Vector x, N_Vector b,
   const Eigen::Matrix<double, kRates, 1> dv = n.lu.solve(r_v + n.gamma * (a * r_q));
   for (int k = 0; k < kPositions; ++k) out[k] = r_q[k] + n.gamma * dv[RateOfPosition(k)];
   for (int k = 0; k < kRates; ++k) out[kPositions + k] = dv[k];
+  const Eigen::Map<const Eigen::Matrix<double, kThermalNodes, 1>> r_t(rhs + kFirstTemperature);
+  Eigen::Map<Eigen::Matrix<double, kThermalNodes, 1>>(out + kFirstTemperature) = n.thermal_lu.solve(r_t);
   return SUNLS_SUCCESS;
 }
 int NewtonSolverFree(SUNLinearSolver solver) {
@@ -196,7 +203,7 @@ enum ChannelIndex : int {
   kChDissipatedEnergy, kChEnergyResidual, kChannelCount
 };
 
-TimeSeries MakeChannels() {
+TimeSeries MakeChannels(bool thermal) {
   static const char* kNames[kChannelCount][2] = {
       {"t", "s"},
       {"x", "m"},
@@ -226,6 +233,12 @@ TimeSeries MakeChannels() {
   };
   TimeSeries series;
   for (const auto& name : kNames) series.channels.push_back(Channel{name[0], name[1], {}});
+  // with the heat network: T_<node> [K] (INTERFACE.md) and the thermally induced load
+  if (thermal) {
+    for (int node = 0; node < kThermalNodes; ++node)
+      series.channels.push_back(Channel{std::string("T_") + ThermalNodeName(node), "K", {}});
+    series.channels.push_back(Channel{"thermal_load", "N", {}});
+  }
   return series;
 }
 
@@ -233,7 +246,12 @@ TimeSeries MakeChannels() {
 class Recorder {
  public:
   Recorder(const TouchdownModel& model, double energy_reference, double initial_energy)
-      : model_(model), series_(MakeChannels()), reference_(energy_reference), initial_(initial_energy) {}
+      : model_(model),
+        thermal_(model.parameters().thermal.enabled),
+        ambient_(model.parameters().thermal.ambient_temperature),
+        series_(MakeChannels(thermal_)),
+        reference_(energy_reference),
+        initial_(initial_energy) {}
 
   void Record(double t, const double* y, const double* work, const ContactModes& modes) {
     State ydot;
@@ -253,6 +271,11 @@ class Recorder {
         f.slip_velocity, f.friction_force, f.end_face_torque, f.drag_torque, f.bearing_load, dissipated,
         residual};
     for (int c = 0; c < kChannelCount; ++c) series_.channels[c].values.push_back(values[c]);
+    if (thermal_) {
+      for (int node = 0; node < kThermalNodes; ++node)
+        series_.channels[kChannelCount + node].values.push_back(ambient_ + y[kFirstTemperature + node]);
+      series_.channels[kChannelCount + kThermalNodes].values.push_back(f.thermal_load);
+    }
   }
 
   TimeSeries& series() { return series_; }
@@ -260,6 +283,8 @@ class Recorder {
 
  private:
   const TouchdownModel& model_;
+  bool thermal_;
+  double ambient_;  // [K] the temperature states are rises above it
   TimeSeries series_;
   double reference_, initial_;
   double max_residual_ = 0;
@@ -276,6 +301,46 @@ struct PeakTracker {
     if (fa > axial) axial = fa, axial_time = t;
   }
 };
+
+// Thermal metrics from the recorded temperatures (MODEL §5, §8). Thermal runaway is reported when a node
+// reaches thermal.runaway_temperature, or when the feedback through F_th shows in the settle window: the
+// inner ring heats at least 50 % faster over its second half than over its first while F_th carries at least
+// 10 % of the bearing load (the drag then grows with the heat it makes).
+void ComputeThermalMetrics(const TimeSeries& series, const ThermalParameters& thermal, double settle_fraction,
+                           DropMetrics* m) {
+  const std::vector<double>& t = series.Values("t");
+  const std::size_t n = t.size();
+  if (n < 2) return;
+  for (int node = 0; node < kThermalNodes; ++node) {
+    const std::vector<double>& temperature = series.Values(std::string("T_") + ThermalNodeName(node));
+    const double highest = *std::max_element(temperature.begin(), temperature.end());
+    m->max_temperature_K[node] = highest;
+    m->temperature_rise_K[node] = highest - thermal.ambient_temperature;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (temperature[i] >= thermal.runaway_temperature) {
+        if (!m->thermal_runaway || t[i] < m->thermal_runaway_time_s) m->thermal_runaway_time_s = t[i];
+        m->thermal_runaway = true;
+        break;
+      }
+    }
+  }
+  const std::vector<double>& load = series.Values("thermal_load");
+  m->peak_thermal_load_N = *std::max_element(load.begin(), load.end());
+  if (m->thermal_runaway) return;
+  const std::vector<double>& ring = series.Values("T_inner_ring");
+  const std::vector<double>& bearing = series.Values("bearing_load");
+  const double start = t.back() - settle_fraction * (t.back() - t.front());
+  std::size_t first = 0;
+  while (first + 1 < n && t[first] < start) ++first;
+  const std::size_t middle = (first + n - 1) / 2;
+  if (middle <= first || middle >= n - 1) return;
+  const double early = (ring[middle] - ring[first]) / (t[middle] - t[first]);
+  const double late = (ring[n - 1] - ring[middle]) / (t[n - 1] - t[middle]);
+  if (late > 1.5 * early && late > 0 && load.back() >= 0.1 * bearing.back()) {
+    m->thermal_runaway = true;
+    m->thermal_runaway_time_s = t.back();
+  }
+}
 
 // CVODES counters restart at every CVodeReInit, so they are added up segment by segment.
 void AddCounters(void* memory, SolverStatistics* stats) {
@@ -403,9 +468,17 @@ SimulationResult Simulate(const ModelParameters& unresolved, const SimulationOpt
   recorder.Record(0.0, N_VGetArrayPointer(s.y_), N_VGetArrayPointer(s.q_), data.modes);
   long next_output = 1;
 
-  long events = 0;
+  long events = 0, steps_taken = 0;
   double t = 0;
   while (t < options.duration) {
+    // the step budget is for the whole run (CVodeSetMaxNumSteps counts within one CVode call only)
+    if (steps_taken++ >= options.max_steps) {
+      result.status = SimulationStatus::kIntegratorFailure;
+      std::ostringstream out;
+      out << "step budget simulation.max_steps = " << options.max_steps << " used up at t = " << t << " s";
+      result.message = out.str();
+      break;
+    }
     const int flag = CVode(s.memory_, options.duration, s.y_, &t, CV_ONE_STEP);
     if (flag < 0) {
       result.status = SimulationStatus::kIntegratorFailure;
@@ -494,7 +567,11 @@ SimulationResult Simulate(const ModelParameters& unresolved, const SimulationOpt
   w.ball_damping = work[kBallDamping];
   w.support_damping = work[kSupportDamping];
   metrics.energy_residual = recorder.max_residual();
-  if (result.series.size() > 1) ComputeSettledMetrics(result.series, options.settle_fraction, &metrics);
+  if (result.series.size() > 1) {
+    ComputeSettledMetrics(result.series, options.settle_fraction, &metrics);
+    if (parameters.thermal.enabled)
+      ComputeThermalMetrics(result.series, parameters.thermal, options.settle_fraction, &metrics);
+  }
 
   SolverStatistics& stats = metrics.solver;
   stats.jacobian_evaluations = data.newton.jacobian_evaluations;
@@ -519,6 +596,13 @@ std::string SimulationResult::BriefReport() const {
   out << "ring spin-up: " << m.ring_spinup_time_s * 1e3 << " ms; peak contact stress: "
       << m.peak_contact_stress_Pa / 1e6 << " MPa\n";
   out << "dissipated: " << m.dissipated_energy.Total() << " J; energy residual: " << m.energy_residual << "\n";
+  if (std::isfinite(m.max_temperature_K[kNodeInnerRing])) {
+    out << "temperature rise [K]:";
+    for (int node = 0; node < kThermalNodes; ++node)
+      out << " " << ThermalNodeName(node) << " " << m.temperature_rise_K[node];
+    out << "; inner-ring heating " << m.inner_ring_heating_rate_K_per_s << " K/s; F_th peak "
+        << m.peak_thermal_load_N / 1e3 << " kN" << (m.thermal_runaway ? "; THERMAL RUNAWAY" : "") << "\n";
+  }
   out << "solver: " << m.solver.steps << " steps, " << m.solver.rhs_evaluations << " rhs, "
       << m.solver.events << " events, " << m.solver.wall_time_s << " s wall";
   return out.str();

@@ -7,21 +7,13 @@
 #include "core/smooth_sign.h"
 
 namespace tdb {
-namespace {
-
-// Default end-face quadrature order (radial Gauss-Legendre points, angular trapezoid points): chosen by the
-// convergence study of tests/unit/test_end_face_friction.cc.
-constexpr int kEndFaceRadialPoints = 4;
-constexpr int kEndFaceAngularPoints = 24;
-
-}  // namespace
 
 TouchdownModel::TouchdownModel(const ModelParameters& model)
     : p_(model),
       radial_law_(RadialContactCoefficients(model.contact)),
       axial_law_(AxialContactCoefficients(model.contact)),
-      end_face_(EndFaceInnerRadius(model.tdb), EndFaceOuterRadius(model.tdb), kEndFaceRadialPoints,
-                kEndFaceAngularPoints),
+      end_face_(EndFaceQuadrature::Default(EndFaceInnerRadius(model.tdb), EndFaceOuterRadius(model.tdb))),
+      thermal_(model),
       journal_radius_(JournalRadius(model.tdb)),
       ring_inertia_(model.tdb.inner_ring_inertia.value()),
       static_load_rating_(model.tdb.balls.static_load_rating.value()) {}
@@ -36,7 +28,7 @@ State TouchdownModel::InitialState() const {
   // the rotor shoulder starts c_a above the ring's end face (delta_a = z_i - z - c_a = -c_a)
   y[kZ] = y[kZi];
   y[kOmegaR] = p_.rotor.drop_speed;
-  return y;
+  return y;  // temperatures start at ambient: zero rise
 }
 
 void TouchdownModel::Penetrations(const double* y, double* radial, double* axial) const {
@@ -165,10 +157,19 @@ void TouchdownModel::Derivatives(const double* y, const ContactModes& modes, dou
   f.dissipation[kSupportDamping] = s.radial_damping * (y[kVxo] * y[kVxo] + y[kVyo] * y[kVyo]) +
                                    s.axial_damping * y[kVzo] * y[kVzo];
 
-  // bearing drag on the inner ring (MODEL §4) from the spring loads through the ball set
+  // bearing drag on the inner ring (MODEL §4) from the spring loads through the ball set, with the thermally
+  // induced load F_th as an extra axial preload of the pair (paper §2.3)
+  const bool thermal_on = p_.thermal.enabled;
   BearingLoad load;
   load.radial = b.radial_stiffness * std::hypot(ball_dx, ball_dy);
   load.axial = b.axial_stiffness * std::abs(ball_dz);
+  double temperature[kThermalNodes];
+  for (int node = 0; node < kThermalNodes; ++node)
+    temperature[node] = p_.thermal.ambient_temperature + y[kFirstTemperature + node];
+  if (thermal_on && p_.thermal.expansion_load) {
+    f.thermal_load = thermal_.ThermalLoad(temperature);
+    load.axial += f.thermal_load;
+  }
   f.bearing_load = load.radial + load.axial;
   const double drag = DragTorqueMagnitude(t.drag, t.pitch_diameter, static_load_rating_, std::abs(omega_b), load);
   f.drag_torque = -drag * SmoothSign(omega_b, t.drag.regularization_speed);
@@ -212,6 +213,19 @@ void TouchdownModel::Derivatives(const double* y, const ContactModes& modes, dou
   ydot[kVxo] = (support_fx - ball_fx) / mo;
   ydot[kVyo] = (support_fy - ball_fy) / mo;
   ydot[kVzo] = (support_fz - ball_fz) / mo - g;
+
+  // heat network fed by the dissipation (MODEL §5)
+  if (thermal_on) {
+    HeatSources heat;
+    heat.rubbing = f.dissipation[kFrictionRadial] + f.dissipation[kFrictionEndFace] +
+                   f.dissipation[kContactDampingRadial] + f.dissipation[kContactDampingAxial];
+    heat.bearing_drag = f.dissipation[kBearingDrag];
+    heat.ball_damping = f.dissipation[kBallDamping];
+    heat.support_damping = f.dissipation[kSupportDamping];
+    thermal_.TemperatureRates(temperature, heat, omega_r, omega_b, ydot + kFirstTemperature);
+  } else {
+    for (int node = 0; node < kThermalNodes; ++node) ydot[kFirstTemperature + node] = 0;
+  }
 }
 
 void TouchdownModel::RootFunctions(const double* y, const ContactModes& modes, double* g) const {
@@ -284,6 +298,7 @@ State TouchdownModel::StateScales() const {
   scale[kThetaR] = 1.0;
   scale[kOmegaR] = spin;
   scale[kOmegaB] = spin;
+  for (int node = 0; node < kThermalNodes; ++node) scale[kFirstTemperature + node] = 1.0;  // kelvin
   return scale;
 }
 
@@ -431,6 +446,12 @@ void TouchdownModel::Jacobian(const double* y, const ContactModes& modes, double
     BearingLoad load;
     load.radial = b.radial_stiffness * std::hypot(y[kXi] - y[kXo], y[kYi] - y[kYo]);
     load.axial = b.axial_stiffness * std::abs(y[kZi] - y[kZo]);
+    if (p_.thermal.enabled && p_.thermal.expansion_load) {
+      double temperature[kThermalNodes];
+      for (int node = 0; node < kThermalNodes; ++node)
+        temperature[node] = p_.thermal.ambient_temperature + y[kFirstTemperature + node];
+      load.axial += thermal_.ThermalLoad(temperature);
+    }
     const double w = std::abs(omega_b);
     const double hw = 1e-7 * std::max(w, 1.0);
     const double drag = DragTorqueMagnitude(t.drag, t.pitch_diameter, static_load_rating_, w, load);
@@ -484,6 +505,15 @@ void TouchdownModel::Jacobian(const double* y, const ContactModes& modes, double
     jac(a.vi, a.vi) += -a.cb / mi, jac(a.vi, a.vo) += a.cb / mi;
     jac(a.vo, a.pi) += a.kb / mo, jac(a.vo, a.po) += -(a.kb + a.ks) / mo;
     jac(a.vo, a.vi) += a.cb / mo, jac(a.vo, a.vo) += -(a.cb + a.cs) / mo;
+  }
+
+  // the heat network's own (linear) rows
+  if (p_.thermal.enabled) {
+    double network[kThermalNodes * kThermalNodes];
+    thermal_.TemperatureJacobian(omega_r, omega_b, network);
+    for (int i = 0; i < kThermalNodes; ++i)
+      for (int j = 0; j < kThermalNodes; ++j)
+        jac(kFirstTemperature + i, kFirstTemperature + j) = network[i * kThermalNodes + j];
   }
 }
 

@@ -16,6 +16,7 @@
 #include "core/contact_laws.h"
 #include "core/end_face_friction.h"
 #include "core/parameters.h"
+#include "core/thermal_network.h"
 
 namespace tdb {
 
@@ -27,8 +28,12 @@ enum StateIndex : int {
   kVx, kVy, kVz, kOmegaR,       // rotor rates [m/s], spin [rad/s]
   kVxi, kVyi, kVzi, kOmegaB,    // inner ring rates [m/s], spin [rad/s]
   kVxo, kVyo, kVzo,             // outer ring rates [m/s]
+  // temperature rise above ambient of the heat network's nodes [K] (MODEL §5): the rise, not the absolute
+  // temperature, so that relative tolerances act on what the drop changes
+  kTRotor, kTInnerRing, kTBalls, kTOuterRing, kTHousing,
   kStateSize
 };
+inline constexpr int kFirstTemperature = kTRotor;
 using State = Eigen::Matrix<double, kStateSize, 1>;
 
 // Dissipative mechanisms, in the order of DissipatedEnergy::Named().
@@ -65,7 +70,8 @@ struct ForceEvaluation {
   double axial_force = 0;          // [N] F_a >= 0
   double end_face_torque = 0;      // [N*m] on the rotor about the ring centre
   double drag_torque = 0;          // [N*m] on the inner ring (signed)
-  double bearing_load = 0;         // [N] radial + axial ball-set load used by the drag law
+  double bearing_load = 0;         // [N] radial + axial ball-set load used by the drag law, with F_th
+  double thermal_load = 0;         // [N] the thermally induced load F_th (paper §2.3)
   std::array<double, kDissipationSize> dissipation{};  // [W] >= 0 (friction power on the true slip)
 };
 
@@ -84,8 +90,9 @@ class TouchdownModel {
   void Derivatives(const double* y, const ContactModes& modes, double* ydot, ForceEvaluation* forces) const;
 
   // df/dy, dense column-major (element (i, j) at jacobian[i + j * kStateSize]), analytic but for the
-  // end-face friction's slip derivatives, which are difference quotients of the quadrature (3 extra calls),
-  // and the drag's load dependence, which is left out (a small term; Newton only needs a good Jacobian).
+  // end-face friction's slip derivatives, which are difference quotients of the quadrature (3 extra calls).
+  // Left out, as small terms Newton's method does without: the drag's load dependence (and so the thermal
+  // load's), and the heat sources' dependence on the mechanics; the temperature rows are the network's own.
   void Jacobian(const double* y, const ContactModes& modes, double* jacobian) const;
 
   // The contact penetrations only (cheap), for peak tracking at every internal step.
@@ -108,11 +115,13 @@ class TouchdownModel {
   double journal_radius() const { return journal_radius_; }
   const ContactLawCoefficients& radial_law() const { return radial_law_; }
   const ContactLawCoefficients& axial_law() const { return axial_law_; }
+  const ThermalNetwork& thermal() const { return thermal_; }
 
  private:
   ModelParameters p_;
   ContactLawCoefficients radial_law_, axial_law_;
   EndFaceQuadrature end_face_;
+  ThermalNetwork thermal_;
   double journal_radius_;     // [m] R_r
   double ring_inertia_;       // [kg*m^2] J_b
   double static_load_rating_; // [N] C0

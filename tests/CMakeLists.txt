@@ -7,6 +7,7 @@ function(tdb_add_test_folder folder label)
   foreach(source ${sources})
     get_filename_component(name ${source} NAME_WE)
     add_executable(${name} ${source})
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
     target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main GTest::gmock)
     target_compile_definitions(${name} PRIVATE TDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                TDB_BINARY_DIR="${PROJECT_BINARY_DIR}")

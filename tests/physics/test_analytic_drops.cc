@@ -34,11 +34,18 @@ ModelParameters AxialOnly() {
 
 TEST(AnalyticDropTest, FreeFallTimeToTheEndFaceIsSqrtTwoClearanceOverG) {
   const ModelParameters p;
-  const SimulationResult result = Simulate(p, Short(0.01));
-  ASSERT_TRUE(result.ok()) << result.message;
   const double expected = std::sqrt(2 * p.tdb.axial_clearance / p.environment.gravity);  // 7.82 ms
   EXPECT_NEAR(expected, 7.82e-3, 1e-5);
-  EXPECT_NEAR(result.metrics.first_axial_impact_s, expected, 1e-6 * expected);
+  // at the default tolerance the first (backward-Euler) steps of the fall cost ~3e-4 of the time
+  SimulationOptions options = Short(0.01);
+  const SimulationResult coarse = Simulate(p, options);
+  ASSERT_TRUE(coarse.ok()) << coarse.message;
+  EXPECT_NEAR(coarse.metrics.first_axial_impact_s, expected, 5e-4 * expected);
+  // and the root converges on the exact time with the tolerance
+  options.relative_tolerance = 1e-8;
+  const SimulationResult tight = Simulate(p, options);
+  ASSERT_TRUE(tight.ok()) << tight.message;
+  EXPECT_NEAR(tight.metrics.first_axial_impact_s, expected, 1e-6 * expected);
 }
 
 // A drop onto a practically rigid ring: 30 mm high (impact at 0.77 m/s), a stiffened contact, ball set and
@@ -52,6 +59,14 @@ ModelParameters RigidRingDrop(double kappa) {
   p.tdb.balls.axial_stiffness = p.tdb.support.axial_stiffness = 1e16;
   p.tdb.balls.axial_damping = p.tdb.support.axial_damping = 0;
   return p;
+}
+
+// The rigid-ring impacts last ~0.3 ms at 0.77 m/s: integrate them at rtol 1e-6 so that the rebound energy is
+// right to 1e-4 (the default 1e-4 leaves ~2e-3 of the drop height, see the README's numerics section).
+SimulationOptions ImpactOptions() {
+  SimulationOptions options = Short(0.16);
+  options.relative_tolerance = 1e-6;
+  return options;
 }
 
 double ImpactSpeed(const ModelParameters& p) { return std::sqrt(2 * p.environment.gravity * p.tdb.axial_clearance); }
@@ -69,7 +84,7 @@ double ReboundApex(const SimulationResult& result) {
 
 TEST(AnalyticDropTest, ElasticAxialImpactPeakForceFollowsFromEnergyAndTheRotorReboundsToItsStart) {
   const ModelParameters p = RigidRingDrop(0.0);
-  const SimulationResult result = Simulate(p, Short(0.16));
+  const SimulationResult result = Simulate(p, ImpactOptions());
   ASSERT_TRUE(result.ok()) << result.message;
   // K d^(n+1)/(n+1) = m v^2 / 2 at the deepest point, F = K d^n
   const double k = p.contact.axial.stiffness, n = p.contact.axial.exponent, m = p.rotor.mass;
@@ -84,7 +99,7 @@ TEST(AnalyticDropTest, ElasticAxialImpactPeakForceFollowsFromEnergyAndTheRotorRe
 TEST(AnalyticDropTest, RestitutionFollowsTheExactHuntCrossleyRelationInKappaTimesImpactSpeed) {
   for (double kappa_v : {0.04, 0.15}) {
     const ModelParameters p = RigidRingDrop(kappa_v / 0.767);
-    const SimulationResult result = Simulate(p, Short(0.16));
+    const SimulationResult result = Simulate(p, ImpactOptions());
     ASSERT_TRUE(result.ok()) << result.message;
     // rebound height over drop height is e^2
     const double start = result.series.Values("z").front();
@@ -112,13 +127,14 @@ TEST(AnalyticDropTest, RingSpinsUpAtTheEndFaceTorqueOverItsInertia) {
   const std::vector<double>& force = result.series.Values("axial_force");
   const std::vector<double>& ring = result.series.Values("ring_speed");
   const std::vector<double>& rotor = result.series.Values("rotor_speed");
-  // integrate T_a / J_b over the grid (trapezoid) until the ring reaches half the rotor speed
+  // integrate T_a / J_b over the grid (trapezoid) up to the first sample where the ring has half the rotor speed
   double predicted = 0;
   std::size_t i = 1;
-  for (; i < t.size() && ring[i] < 0.5 * rotor[i]; ++i) {
+  for (; i < t.size(); ++i) {
     const double ta0 = EndFaceSpinTorque(force[i - 1], p.contact.friction, r1, r2);
     const double ta1 = EndFaceSpinTorque(force[i], p.contact.friction, r1, r2);
     predicted += 0.5 * (ta0 + ta1) * (t[i] - t[i - 1]) / resolved.tdb.inner_ring_inertia.value();
+    if (ring[i] >= 0.5 * rotor[i]) break;
   }
   ASSERT_LT(i, t.size());
   EXPECT_GT(ring[i], 100.0);

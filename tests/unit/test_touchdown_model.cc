@@ -44,13 +44,18 @@ Matrix CentralDifferenceJacobian(const TouchdownModel& model, const State& y, co
   return numeric;
 }
 
-// Largest entry error relative to the entry plus 1e-3 of its row's largest entry.
+// Largest entry error relative to the entry plus 1e-3 of its row's largest entry, over the mechanical block
+// and the temperature block (the couplings between heat and mechanics are left out of the Jacobian on
+// purpose, see TouchdownModel::Jacobian).
 double WorstJacobianError(const Matrix& analytic, const Matrix& numeric) {
   double worst = 0;
   for (int i = 0; i < kStateSize; ++i) {
+    const bool thermal_row = i >= kFirstTemperature;
     const double floor = 1e-3 * numeric.row(i).cwiseAbs().maxCoeff() + 1e-12;
-    for (int j = 0; j < kStateSize; ++j)
+    for (int j = 0; j < kStateSize; ++j) {
+      if (thermal_row != (j >= kFirstTemperature)) continue;
       worst = std::max(worst, std::abs(analytic(i, j) - numeric(i, j)) / (std::abs(numeric(i, j)) + floor));
+    }
   }
   return worst;
 }

@@ -1,0 +1,33 @@
+# tdb_cli: the edge. Study files (YAML) -> validated typed structs, result files, the benchmark driver.
+# The only place that sees yaml-cpp, CLI11 (main.cc alone), JSON and files.
+
+# the embedded default study: the text of studies/paper_3000rpm.yaml compiled in, so `tdb run` works without a
+# file; CMake reconfigures when the study changes
+set(TDB_DEFAULT_STUDY_FILE ${PROJECT_SOURCE_DIR}/studies/paper_3000rpm.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${TDB_DEFAULT_STUDY_FILE})
+file(READ ${TDB_DEFAULT_STUDY_FILE} TDB_DEFAULT_STUDY_TEXT)
+get_filename_component(TDB_DEFAULT_STUDY_NAME ${TDB_DEFAULT_STUDY_FILE} NAME_WE)
+configure_file(embedded_study.cc.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_study.cc @ONLY)
+
+add_library(tdb_cli STATIC
+  atomic_file.cc
+  bench.cc
+  effective_study.cc
+  results_writer.cc
+  study_loader.cc
+  study_schema.cc
+  units.cc
+  version.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_study.cc)
+target_include_directories(tdb_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(tdb_cli
+  PUBLIC tdb_core fmt::fmt nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp)
+# on this one file only, so that a new git revision recompiles one file
+set_source_files_properties(version.cc PROPERTIES COMPILE_DEFINITIONS
+  "TDB_VERSION=\"${PROJECT_VERSION}\";TDB_GIT_REVISION=\"${TDB_GIT_REVISION}\"")
+tdb_warnings(tdb_cli)
+
+add_executable(tdb main.cc)
+target_link_libraries(tdb PRIVATE tdb_cli CLI11::CLI11)
+tdb_warnings(tdb)

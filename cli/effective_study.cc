@@ -1,0 +1,183 @@
+#include "cli/effective_study.h"
+
+#include <string_view>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "cli/units.h"
+
+namespace tdb::cli {
+namespace {
+
+// the column where key comments start, so that a section reads as a table
+constexpr std::size_t kCommentColumn = 44;
+
+// what each section is, written beside its name
+const char* SectionComment(std::string_view section) {
+  struct Comment {
+    const char* section;
+    const char* text;
+  };
+  static const Comment comments[] = {
+      {"study", "what this study is"},
+      {"rotor", "the rigid rotor that drops (paper Table 1)"},
+      {"tdb", "the upper touchdown bearing: a pair of 71938AC hybrid angular-contact ball bearings"},
+      {"tdb.balls", "ball set between inner and outer ring, linearized (MODEL §4)"},
+      {"tdb.support", "outer ring to housing (the paper's Figure 2: K_r, C_r, K_a, C_a)"},
+      {"tdb.drag", "bearing drag torque on the inner ring (MODEL §4)"},
+      {"contact", "rotor on inner ring: normal force law (MODEL §2) and friction (MODEL §3)"},
+      {"contact.radial", "journal on the inner-ring bore"},
+      {"contact.axial", "rotor shoulder on the inner ring's upper end face"},
+      {"materials", "paper Table 2, plus the handbook values it leaves out"},
+      {"materials.rotor", "carbon steel"},
+      {"materials.ring", "GCr15 (SAE 52100) bearing steel"},
+      {"materials.ball", "Si3N4 ceramic"},
+      {"thermal", "thermal network (MODEL §5)"},
+      {"thermal.resistance", "fixed values for the paths of the heat network, where a study overrides the formula"},
+      {"environment", "surroundings of the machine"},
+      {"simulation", "integration and summary of one drop"},
+  };
+  for (const Comment& comment : comments)
+    if (section == comment.section) return comment.text;
+  return "";
+}
+
+std::vector<std::string_view> Split(std::string_view key) {
+  std::vector<std::string_view> parts;
+  for (std::size_t start = 0;;) {
+    const std::size_t dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot == std::string_view::npos ? dot : dot - start));
+    if (dot == std::string_view::npos) return parts;
+    start = dot + 1;
+  }
+}
+
+std::string UnitLabel(const KeySpec& spec) {
+  std::string label;
+  switch (spec.kind) {
+    case ValueKind::kBool:
+      return "[true | false]";
+    case ValueKind::kEnum:
+      for (const std::string& name : spec.enum_names) label += (label.empty() ? "" : " | ") + name;
+      return "[" + label + "]";
+    default:
+      return spec.SiUnit().empty() ? "[-]" : "[" + std::string(spec.SiUnit()) + "]";
+  }
+}
+
+void AddLine(std::string* out, std::string_view left, std::string_view comment) {
+  out->append(left);
+  if (!comment.empty()) {
+    const std::size_t pad = left.size() + 2 > kCommentColumn ? 2 : kCommentColumn - left.size();
+    out->append(pad, ' ');
+    out->append("# ");
+    out->append(comment);
+  }
+  out->push_back('\n');
+}
+
+enum class Mode { kEffective, kTemplate };
+
+// The comment of one key: [unit] meaning, then how its value relates to the default.
+std::string KeyComment(const KeySpec& spec, const StudyParameters& values, Mode mode) {
+  std::string comment = UnitLabel(spec) + " " + spec.meaning;
+  const KeyValue value = spec.get(values);
+  if (spec.kind == ValueKind::kDerivedNumber) {
+    if (mode == Mode::kTemplate) return comment + " (default: derived: " + spec.derived + ")";
+    // derived when it is what the formula gives from the other values (also after a round trip, where the
+    // value is written out explicitly): a property of the values alone, so the text is stable
+    StudyParameters underived = values;
+    spec.set(underived, std::nullopt);
+    const KeyValue derived = spec.get(StudyParameters{ResolveDerivedDefaults(underived.model), underived.options});
+    if (value == derived) return comment + "; derived: " + spec.derived;
+    // some are derived inside the model (the thermal paths), so the edge has no number to show
+    if (!derived) return comment + "; set (default: derived " + spec.derived + ")";
+    return comment + "; set (derived default " + FormatValue(spec, derived) + ")";
+  }
+  const KeyValue fallback = spec.Default();
+  if (mode == Mode::kTemplate || value != fallback) comment += " (default " + FormatValue(spec, fallback) + ")";
+  return comment;
+}
+
+std::string WriteStudy(const Study& study, Mode mode) {
+  std::string out;
+  if (mode == Mode::kEffective) {
+    out +=
+        "# The effective study: every model key in SI units, defaults filled in and derived values resolved.\n"
+        "# `tdb run` on this file repeats the run. Each key's comment: [SI unit] meaning.\n";
+  } else {
+    out +=
+        "# A tdb study, written by `tdb init`: every model key at its default, grouped by section.\n"
+        "# Change what your case needs and delete the rest: a key left out keeps its default.\n"
+        "# A bare number is SI; a string \"<number> <unit>\" converts, e.g. 0.3 mm, 3000 rpm, 190 mm, 8.335e8 N/m.\n"
+        "# Units: ";
+    std::string units;
+    for (const Unit& unit : AllUnits()) units += (units.empty() ? "" : ", ") + std::string(unit.name);
+    out += units + ".\n";
+    out +=
+        "# A key at `derived` is computed from the others (the comment says how) unless you give a number.\n"
+        "# `tdb check FILE` validates it and prints the effective study; `tdb run FILE` runs it.\n";
+  }
+
+  out += "\n";
+  AddLine(&out, "study:", SectionComment("study"));
+  AddLine(&out, "  name: " + QuoteYaml(study.name), "the run writes to runs/<name>/ unless -o says otherwise");
+  AddLine(&out, std::string("  kind: ") + StudyKindName(study.kind),
+          "[simulate | sweep | optimize | calibrate] what the study does; simulate: one drop");
+  AddLine(&out, "  description: " + QuoteYaml(study.description), "free text");
+
+  const StudyParameters values =
+      mode == Mode::kEffective
+          ? StudyParameters{ResolveDerivedDefaults(study.parameters.model), study.parameters.options}
+          : study.parameters;
+  std::vector<std::string_view> open;  // the sections of the previous key
+  for (const KeySpec& spec : ModelKeys()) {
+    const std::vector<std::string_view> parts = Split(spec.key);
+    std::size_t common = 0;
+    while (common < open.size() && common + 1 < parts.size() && open[common] == parts[common]) ++common;
+    if (common == 0) out += "\n";  // a blank line between top-level sections
+    for (std::size_t depth = common; depth + 1 < parts.size(); ++depth) {
+      const std::string section(spec.key.substr(0, parts[depth].data() + parts[depth].size() - spec.key.data()));
+      AddLine(&out, std::string(2 * depth, ' ') + std::string(parts[depth]) + ":", SectionComment(section));
+    }
+    open.assign(parts.begin(), parts.end() - 1);
+    const std::string left = std::string(2 * (parts.size() - 1), ' ') + std::string(parts.back()) + ": " +
+                             FormatValue(spec, spec.get(values));
+    AddLine(&out, left, KeyComment(spec, values, mode));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string QuoteYaml(const std::string& text) {
+  std::string quoted = "\"";
+  for (const char c : text) {
+    switch (c) {
+      case '"': quoted += "\\\""; break;
+      case '\\': quoted += "\\\\"; break;
+      case '\n': quoted += "\\n"; break;
+      case '\t': quoted += "\\t"; break;
+      case '\r': quoted += "\\r"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+          quoted += fmt::format("\\x{:02x}", static_cast<unsigned char>(c));
+        } else {
+          quoted += c;
+        }
+    }
+  }
+  return quoted + "\"";
+}
+
+std::string EffectiveStudyYaml(const Study& study) { return WriteStudy(study, Mode::kEffective); }
+
+std::string StudyTemplateYaml(const std::string& name) {
+  Study study;
+  study.name = name;
+  study.description = "";
+  return WriteStudy(study, Mode::kTemplate);
+}
+
+}  // namespace tdb::cli

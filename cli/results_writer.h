@@ -1,0 +1,31 @@
+// The files a run writes in its folder (INTERFACE.md "What a run writes in DIR"): study.yaml, summary.json and
+// timeseries.csv, each written atomically.
+#ifndef TDB_CLI_RESULTS_WRITER_H_
+#define TDB_CLI_RESULTS_WRITER_H_
+
+#include <filesystem>
+#include <string>
+
+#include "cli/study_loader.h"
+#include "core/simulation.h"
+
+namespace tdb::cli {
+
+// summary.json of a simulate study: tool, study, kind, status, message and the metrics under their contract
+// names (the DropMetrics field names); NaN ("not applicable") is written as null.
+std::string SimulationSummaryJson(const Study& study, const SimulationResult& result);
+
+// timeseries.csv: a header of `name [unit]` per channel in channel order, then one row per output time, each
+// number with the shortest digits that read back to the same double.
+std::string TimeSeriesCsv(const TimeSeries& series);
+
+// DIR/study.yaml: the effective study. Written before the run, so that an interrupted run can be repeated.
+void WriteEffectiveStudy(const std::filesystem::path& folder, const Study& study);
+
+// DIR/summary.json and DIR/timeseries.csv. Throws OutputError.
+void WriteSimulationResults(const std::filesystem::path& folder, const Study& study,
+                            const SimulationResult& result);
+
+}  // namespace tdb::cli
+
+#endif  // TDB_CLI_RESULTS_WRITER_H_

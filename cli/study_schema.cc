@@ -1,0 +1,472 @@
+#include "cli/study_schema.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <type_traits>
+#include <utility>
+
+#include <fmt/format.h>
+
+namespace tdb::cli {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// the field reached from the root by a chain of pointers to members: ((p.*m1).*m2).*m3
+template <typename Root, typename... Members>
+auto& Member(Root& root, Members... members) {
+  return (root .* ... .* members);
+}
+
+// How one field reads and writes as a KeyValue; the kind follows from the field's C++ type.
+struct Accessor {
+  ValueKind kind;
+  Range type_limits;  // integers: what the C++ type holds (and a double represents exactly)
+  std::function<KeyValue(const StudyParameters&)> get;
+  std::function<void(StudyParameters&, KeyValue)> set;
+};
+
+template <typename... Members>
+Accessor Field(Members... members) {
+  using T = std::decay_t<decltype(Member(std::declval<StudyParameters&>(), members...))>;
+  Accessor accessor;
+  accessor.get = [=](const StudyParameters& p) -> KeyValue {
+    const T& value = Member(p, members...);
+    if constexpr (std::is_same_v<T, std::optional<double>>) {
+      return value;
+    } else if constexpr (std::is_enum_v<T>) {
+      return static_cast<double>(static_cast<int>(value));
+    } else {
+      return static_cast<double>(value);
+    }
+  };
+  accessor.set = [=](StudyParameters& p, KeyValue value) {
+    T& field = Member(p, members...);
+    if constexpr (std::is_same_v<T, std::optional<double>>) {
+      field = value;
+    } else if constexpr (std::is_enum_v<T>) {
+      field = static_cast<T>(static_cast<int>(value.value()));
+    } else if constexpr (std::is_same_v<T, bool>) {
+      field = value.value() != 0.0;
+    } else {
+      field = static_cast<T>(value.value());
+    }
+  };
+  if constexpr (std::is_same_v<T, std::optional<double>>) {
+    accessor.kind = ValueKind::kDerivedNumber;
+  } else if constexpr (std::is_enum_v<T>) {
+    accessor.kind = ValueKind::kEnum;
+  } else if constexpr (std::is_same_v<T, bool>) {
+    accessor.kind = ValueKind::kBool;
+  } else if constexpr (std::is_integral_v<T>) {
+    accessor.kind = ValueKind::kInteger;
+    constexpr double kExactInDouble = 9007199254740992.0;  // 2^53
+    accessor.type_limits = {std::max(static_cast<double>(std::numeric_limits<T>::min()), -kExactInDouble), false,
+                            std::min(static_cast<double>(std::numeric_limits<T>::max()), kExactInDouble), false, {}};
+  } else {
+    static_assert(std::is_same_v<T, double>, "a registered field is double, integer, bool, enum or optional");
+    accessor.kind = ValueKind::kNumber;
+  }
+  return accessor;
+}
+
+Range Above(double low) { return {low, true, kInfinity, true, {}}; }
+Range AtLeast(double low) { return {low, false, kInfinity, true, {}}; }
+Range Between(double low, bool low_open, double high, bool high_open, std::string text = {}) {
+  return {low, low_open, high, high_open, std::move(text)};
+}
+Range Anything() { return {}; }
+
+KeySpec Key(std::string key, Accessor accessor, Dimension dimension, Range range, std::string meaning) {
+  KeySpec spec;
+  spec.key = std::move(key);
+  spec.kind = accessor.kind;
+  spec.dimension = dimension;
+  spec.range = std::move(range);
+  if (accessor.kind == ValueKind::kInteger) {
+    // an integer key is also bounded by what its C++ type holds
+    if (accessor.type_limits.low > spec.range.low) spec.range.low = accessor.type_limits.low, spec.range.low_open = false;
+    if (accessor.type_limits.high < spec.range.high)
+      spec.range.high = accessor.type_limits.high, spec.range.high_open = false;
+  }
+  spec.meaning = std::move(meaning);
+  spec.get = std::move(accessor.get);
+  spec.set = std::move(accessor.set);
+  return spec;
+}
+
+KeySpec Flag(std::string key, Accessor accessor, std::string meaning) {
+  return Key(std::move(key), std::move(accessor), Dimension::kDimensionless, Anything(), std::move(meaning));
+}
+
+KeySpec Choice(std::string key, Accessor accessor, std::vector<std::string> names, std::string meaning) {
+  KeySpec spec = Key(std::move(key), std::move(accessor), Dimension::kDimensionless, Anything(), std::move(meaning));
+  spec.enum_names = std::move(names);
+  return spec;
+}
+
+KeySpec Derived(std::string key, Accessor accessor, Dimension dimension, Range range, std::string meaning,
+                std::string derived) {
+  KeySpec spec = Key(std::move(key), std::move(accessor), dimension, std::move(range), std::move(meaning));
+  spec.derived = std::move(derived);
+  return spec;
+}
+
+KeySpec WithRelated(KeySpec spec, std::vector<std::string> related) {
+  spec.related = std::move(related);
+  return spec;
+}
+
+using P = StudyParameters;
+using M = ModelParameters;
+
+void AddMaterialKeys(std::vector<KeySpec>* keys) {
+  struct Material {
+    const char* name;
+    MaterialParameters MaterialsParameters::*member;
+    const char* what;
+    const char* handbook;  // where density and expansion come from (the paper's Table 2 has neither)
+  };
+  const Material materials[] = {
+      {"rotor", &MaterialsParameters::rotor, "rotor (carbon steel)", "handbook value for plain carbon steel"},
+      {"ring", &MaterialsParameters::ring, "rings (GCr15, SAE 52100)", "handbook value (MODEL §5)"},
+      {"ball", &MaterialsParameters::ball, "balls (Si3N4)", "handbook value (MODEL §5)"},
+  };
+  for (const Material& m : materials) {
+    const std::string prefix = std::string("materials.") + m.name + ".";
+    const std::string what = m.what;
+    auto field = [&](double MaterialParameters::*property) {
+      return Field(&P::model, &M::materials, m.member, property);
+    };
+    keys->push_back(Key(prefix + "elastic_modulus", field(&MaterialParameters::elastic_modulus),
+                        Dimension::kPressure, Above(0), what + " elastic modulus E; paper Table 2"));
+    keys->push_back(Key(prefix + "poisson_ratio", field(&MaterialParameters::poisson_ratio),
+                        Dimension::kDimensionless, Between(0, false, 0.5, true),
+                        what + " Poisson's ratio; paper Table 2"));
+    keys->push_back(Key(prefix + "thermal_conductivity", field(&MaterialParameters::thermal_conductivity),
+                        Dimension::kThermalConductivity, Above(0), what + " thermal conductivity; paper Table 2"));
+    keys->push_back(Key(prefix + "specific_heat", field(&MaterialParameters::specific_heat),
+                        Dimension::kSpecificHeat, Above(0), what + " specific heat capacity; paper Table 2"));
+    keys->push_back(Key(prefix + "density", field(&MaterialParameters::density), Dimension::kDensity, Above(0),
+                        what + " density; not in the paper: " + m.handbook));
+    keys->push_back(Key(prefix + "thermal_expansion", field(&MaterialParameters::thermal_expansion),
+                        Dimension::kThermalExpansion, AtLeast(0),
+                        what + " linear thermal expansion coefficient; not in the paper: " + m.handbook));
+  }
+}
+
+std::vector<KeySpec> BuildModelKeys() {
+  using D = Dimension;
+  using T = TdbParameters;
+  using B = BallSetParameters;
+  using S = SupportParameters;
+  using G = DragParameters;
+  using C = ContactParameters;
+  using F = ContactSurfaceParameters;
+  using O = SimulationOptions;
+  std::vector<KeySpec> k;
+
+  // rotor
+  k.push_back(Key("rotor.mass", Field(&P::model, &M::rotor, &RotorParameters::mass), D::kMass, Above(0),
+                  "rotor mass; paper Table 1"));
+  k.push_back(Key("rotor.polar_inertia", Field(&P::model, &M::rotor, &RotorParameters::polar_inertia),
+                  D::kInertia, Above(0), "rotor polar moment of inertia; paper Table 1"));
+  k.push_back(Key("rotor.eccentricity", Field(&P::model, &M::rotor, &RotorParameters::eccentricity), D::kLength,
+                  AtLeast(0), "mass-centre offset from the journal axis; paper Table 1 (G6.3)"));
+  k.push_back(Key("rotor.drop_speed", Field(&P::model, &M::rotor, &RotorParameters::drop_speed),
+                  D::kAngularSpeed, AtLeast(0),
+                  "rotor spin when the magnetic bearings let go; paper §3 case 1 (3000 r/min)"));
+
+  // touchdown bearing geometry and rings
+  k.push_back(Key("tdb.bore_diameter", Field(&P::model, &M::tdb, &T::bore_diameter), D::kLength, Above(0),
+                  "inner-ring bore; paper Table 1"));
+  k.push_back(WithRelated(Key("tdb.outer_diameter", Field(&P::model, &M::tdb, &T::outer_diameter), D::kLength,
+                              Above(0), "outer-ring outer diameter, larger than the bore; paper Table 1"),
+                          {"tdb.bore_diameter"}));
+  k.push_back(Key("tdb.width", Field(&P::model, &M::tdb, &T::width), D::kLength, Above(0),
+                  "bearing width; paper Table 1"));
+  k.push_back(WithRelated(
+      Key("tdb.pitch_diameter", Field(&P::model, &M::tdb, &T::pitch_diameter), D::kLength, Above(0),
+          "ball pitch diameter d_m, between bore and outer diameter; 71938 pitch diameter, MODEL §9"),
+      {"tdb.bore_diameter", "tdb.outer_diameter"}));
+  k.push_back(WithRelated(
+      Key("tdb.end_face_outer_diameter", Field(&P::model, &M::tdb, &T::end_face_outer_diameter), D::kLength,
+          Above(0),
+          "outer diameter of the inner ring's end-face annulus (R_2), larger than the bore and at most the "
+          "outer diameter; R_1..R_2 = 95..105 mm, MODEL §9"),
+      {"tdb.bore_diameter", "tdb.outer_diameter"}));
+  k.push_back(WithRelated(Key("tdb.radial_clearance", Field(&P::model, &M::tdb, &T::radial_clearance),
+                              D::kLength, Above(0),
+                              "radial drop clearance h_b,r between journal and bore; paper Table 1"),
+                          {"tdb.bore_diameter"}));
+  k.push_back(Key("tdb.axial_clearance", Field(&P::model, &M::tdb, &T::axial_clearance), D::kLength, Above(0),
+                  "axial drop clearance h_b,a (the rotor falls this far before it first touches the end face); "
+                  "paper Table 1"));
+  k.push_back(Key("tdb.inner_ring_mass", Field(&P::model, &M::tdb, &T::inner_ring_mass), D::kMass, Above(0),
+                  "inner-ring mass; paper Table 1"));
+  k.push_back(Key("tdb.outer_ring_mass", Field(&P::model, &M::tdb, &T::outer_ring_mass), D::kMass, Above(0),
+                  "outer-ring mass; paper Table 1"));
+  k.push_back(Derived("tdb.inner_ring_inertia", Field(&P::model, &M::tdb, &T::inner_ring_inertia), D::kInertia,
+                      Above(0), "inner-ring polar moment of inertia J_b",
+                      "thick ring m (R_1^2 + R_2^2)/2 between bore and end-face outer radius"));
+
+  // ball set between the rings (MODEL §4)
+  k.push_back(Key("tdb.balls.radial_stiffness", Field(&P::model, &M::tdb, &T::balls, &B::radial_stiffness),
+                  D::kStiffness, Above(0), "ball-set radial stiffness K_b, linearized; MODEL §9"));
+  k.push_back(Key("tdb.balls.radial_damping", Field(&P::model, &M::tdb, &T::balls, &B::radial_damping),
+                  D::kDamping, AtLeast(0), "ball-set radial damping C_b; MODEL §9"));
+  k.push_back(Key("tdb.balls.axial_stiffness", Field(&P::model, &M::tdb, &T::balls, &B::axial_stiffness),
+                  D::kStiffness, Above(0), "ball-set axial stiffness, linearized; MODEL §9"));
+  k.push_back(Key("tdb.balls.axial_damping", Field(&P::model, &M::tdb, &T::balls, &B::axial_damping),
+                  D::kDamping, AtLeast(0), "ball-set axial damping; MODEL §9"));
+  k.push_back(Key("tdb.balls.count", Field(&P::model, &M::tdb, &T::balls, &B::count), D::kDimensionless,
+                  AtLeast(3),
+                  "number of balls Z; estimate: a 71938AC (190x260x33) carries ~40-50 balls (MODEL §4)"));
+  k.push_back(WithRelated(
+      Key("tdb.balls.diameter", Field(&P::model, &M::tdb, &T::balls, &B::diameter), D::kLength, Above(0),
+          "ball diameter D_w, below the ring section; estimate: 11-13 mm balls for this section (MODEL §4)"),
+      {"tdb.outer_diameter", "tdb.bore_diameter"}));
+  k.push_back(Key("tdb.balls.contact_angle", Field(&P::model, &M::tdb, &T::balls, &B::contact_angle), D::kAngle,
+                  Between(0, true, kPi / 2, true, "in (0, pi/2) rad, i.e. (0, 90) deg"),
+                  "contact angle alpha; the 'AC' suffix means 25 deg (paper §2.1)"));
+  k.push_back(Derived("tdb.balls.static_load_rating",
+                      Field(&P::model, &M::tdb, &T::balls, &B::static_load_rating), D::kForce, Above(0),
+                      "basic static load rating C0 of one bearing (for the Palmgren load term)",
+                      "ISO 76 estimate C0 = f0 Z D_w^2 cos(alpha) from the ball complement"));
+  k.push_back(Derived("tdb.balls.hertz_constant", Field(&P::model, &M::tdb, &T::balls, &B::hertz_constant),
+                      D::kHertzStiffness, Above(0),
+                      "Hertzian load-deflection constant of the ball set for the thermally induced load (paper §2.3)",
+                      "from the ball complement (Palmgren point contact, scaled to the hybrid pair's E*)"));
+
+  // outer ring to housing (the paper's Figure 2: K_r, C_r, K_a, C_a)
+  k.push_back(Key("tdb.support.radial_stiffness", Field(&P::model, &M::tdb, &T::support, &S::radial_stiffness),
+                  D::kStiffness, Above(0),
+                  "support radial stiffness K_r; MODEL §9: series K_eff = 5.26e8 N/m puts sqrt(K_eff/m_r) at "
+                  "4000 r/min"));
+  k.push_back(Key("tdb.support.radial_damping", Field(&P::model, &M::tdb, &T::support, &S::radial_damping),
+                  D::kDamping, AtLeast(0), "support radial damping C_r; MODEL §9"));
+  k.push_back(Key("tdb.support.axial_stiffness", Field(&P::model, &M::tdb, &T::support, &S::axial_stiffness),
+                  D::kStiffness, Above(0), "support axial stiffness K_a; MODEL §9"));
+  k.push_back(Key("tdb.support.axial_damping", Field(&P::model, &M::tdb, &T::support, &S::axial_damping),
+                  D::kDamping, AtLeast(0),
+                  "support axial damping C_a; MODEL §9: the axial bounce dies out after several impacts"));
+
+  // bearing drag torque on the inner ring (MODEL §4)
+  k.push_back(Choice("tdb.drag.model", Field(&P::model, &M::tdb, &T::drag, &G::model),
+                     {"palmgren", "constant_friction"},
+                     "bearing drag torque law on the inner ring (MODEL §4)"));
+  k.push_back(Key("tdb.drag.friction", Field(&P::model, &M::tdb, &T::drag, &G::friction), D::kDimensionless,
+                  AtLeast(0), "bearing internal COF mu_b of the constant_friction law; paper Table 1"));
+  k.push_back(Key("tdb.drag.f0", Field(&P::model, &M::tdb, &T::drag, &G::f0), D::kDimensionless, AtLeast(0),
+                  "Palmgren lubrication factor f0: 2 grease single row, 3.3 oil bath"));
+  k.push_back(Key("tdb.drag.viscosity", Field(&P::model, &M::tdb, &T::drag, &G::viscosity),
+                  D::kKinematicViscosity, AtLeast(0),
+                  "lubricant kinematic viscosity nu; MODEL §9 (grease-like)"));
+  k.push_back(Key("tdb.drag.regularization_speed", Field(&P::model, &M::tdb, &T::drag, &G::regularization_speed),
+                  D::kAngularSpeed, Above(0), "width of the smooth sign of the drag torque at zero speed"));
+
+  // rotor-inner ring contacts
+  k.push_back(Choice("contact.law", Field(&P::model, &M::contact, &C::law),
+                     {"hunt_crossley", "lankarani_nikravesh", "flores", "linear"},
+                     "normal contact force law (MODEL §2); hunt_crossley is the paper's"));
+  k.push_back(Key("contact.friction", Field(&P::model, &M::contact, &C::friction), D::kDimensionless, AtLeast(0),
+                  "Coulomb friction coefficient mu between rotor and inner ring; paper Table 1"));
+  k.push_back(Key("contact.kappa", Field(&P::model, &M::contact, &C::kappa), D::kSlowness, AtLeast(0),
+                  "Hunt-Crossley damping factor kappa of both contacts; middle of the paper's 0.08-0.2 (MODEL §9)"));
+  k.push_back(Key("contact.restitution", Field(&P::model, &M::contact, &C::restitution), D::kDimensionless,
+                  Between(0, true, 1, false), "coefficient of restitution e of lankarani_nikravesh and flores"));
+  k.push_back(Choice("contact.slip_velocity", Field(&P::model, &M::contact, &C::slip_velocity),
+                     {"contact_point", "paper_literal"},
+                     "contact_point: both surface velocities at the contact point (MODEL §3); paper_literal: "
+                     "the paper's V_r, V_b"));
+  k.push_back(Flag("contact.end_face_in_plane_friction",
+                   Field(&P::model, &M::contact, &C::end_face_in_plane_friction),
+                   "in-plane part of the end-face friction (paper §2.2 integrals)"));
+  k.push_back(Key("contact.regularization_velocity", Field(&P::model, &M::contact, &C::regularization_velocity),
+                  D::kVelocity, Above(0), "half-width of the C1 cubic smooth sign of Coulomb friction"));
+  struct Surface {
+    const char* name;
+    ContactSurfaceParameters ContactParameters::*member;
+    const char* what;
+  };
+  const Surface surfaces[] = {
+      {"radial", &C::radial, "journal on bore; MODEL §9: conformal line contact"},
+      {"axial", &C::axial, "rotor shoulder on the end face; MODEL §9: ~5 um approach under m_r g"},
+  };
+  for (const Surface& s : surfaces) {
+    const std::string prefix = std::string("contact.") + s.name + ".";
+    k.push_back(WithRelated(Key(prefix + "stiffness", Field(&P::model, &M::contact, s.member, &F::stiffness),
+                                D::kContactStiffness, Above(0),
+                                std::string("K of F = K delta^n, ") + s.what),
+                            {prefix + "exponent"}));
+    k.push_back(Key(prefix + "exponent", Field(&P::model, &M::contact, s.member, &F::exponent),
+                    D::kDimensionless, Between(1, false, 3, false),
+                    std::string("n of F = K delta^n, ") + s.what));
+    k.push_back(Derived(prefix + "kappa", Field(&P::model, &M::contact, s.member, &F::kappa), D::kSlowness,
+                        AtLeast(0), std::string("Hunt-Crossley kappa of the ") + s.name + " contact",
+                        "contact.kappa"));
+    k.push_back(Key(prefix + "damping", Field(&P::model, &M::contact, s.member, &F::damping), D::kDamping,
+                    AtLeast(0), "viscous damping c of the linear law only"));
+  }
+
+  // materials: paper Table 2 plus handbook values
+  AddMaterialKeys(&k);
+  k.push_back(Key("materials.allowable_contact_stress", Field(&P::model, &M::materials,
+                                                              &MaterialsParameters::allowable_contact_stress),
+                  D::kPressure, Above(0),
+                  "allowable contact stress for the verdict; ISO 76 reference for hardened bearing steel in line "
+                  "contact (lower it for a soft journal)"));
+
+  // thermal network (MODEL §5)
+  k.push_back(Flag("thermal.enabled", Field(&P::model, &M::thermal, &ThermalParameters::enabled),
+                   "thermal network on/off (MODEL §5)"));
+  k.push_back(Key("thermal.ambient_temperature", Field(&P::model, &M::thermal,
+                                                       &ThermalParameters::ambient_temperature),
+                  D::kTemperature, Above(0), "ambient and initial temperature; 20 degC"));
+  k.push_back(Flag("thermal.expansion_load", Field(&P::model, &M::thermal, &ThermalParameters::expansion_load),
+                   "feed the thermally induced load F_th into the drag (paper §2.3)"));
+  using H = ThermalParameters;
+  k.push_back(Derived("thermal.rubbing_heat_to_ring", Field(&P::model, &M::thermal, &H::rubbing_heat_to_ring),
+                      D::kDimensionless, Between(0, false, 1, false),
+                      "share of the rubbing heat that goes into the inner ring",
+                      "by thermal effusivity sqrt(k rho c_p) of ring and rotor (Blok's partition)"));
+  k.push_back(Derived("thermal.bearing_heat_to_balls", Field(&P::model, &M::thermal, &H::bearing_heat_to_balls),
+                      D::kDimensionless, Between(0, false, 1, false),
+                      "share of the bearing's drag heat that goes into the balls",
+                      "by thermal effusivity of Si3N4 ball against GCr15 race (Blok's partition)"));
+  k.push_back(Key("thermal.rotor_node_length", Field(&P::model, &M::thermal, &H::rotor_node_length), D::kLength,
+                  Above(0), "axial length of the rotor's journal-region node; the bearing width"));
+  k.push_back(Key("thermal.housing_mass", Field(&P::model, &M::thermal, &H::housing_mass), D::kMass, Above(0),
+                  "bearing housing mass; not in the paper: estimate for a steel housing"));
+  k.push_back(Key("thermal.housing_area", Field(&P::model, &M::thermal, &H::housing_area), D::kArea, Above(0),
+                  "housing surface to air; not in the paper: estimate"));
+  k.push_back(Key("thermal.housing_convection", Field(&P::model, &M::thermal, &H::housing_convection),
+                  D::kHeatTransfer, AtLeast(0), "natural convection coefficient of the housing in still air "
+                  "(handbook 5-25)"));
+  k.push_back(Key("thermal.contact_conductance", Field(&P::model, &M::thermal, &H::contact_conductance),
+                  D::kHeatTransfer, Above(0), "steel-on-steel contact conductance (handbook 1e3-1e5)"));
+  k.push_back(Key("thermal.ball_contact_radius", Field(&P::model, &M::thermal, &H::ball_contact_radius),
+                  D::kLength, Above(0), "radius of one ball/raceway contact patch; estimate at ~1 kN"));
+  k.push_back(WithRelated(Key("thermal.runaway_temperature", Field(&P::model, &M::thermal,
+                                                                   &H::runaway_temperature),
+                              D::kTemperature, Above(0),
+                              "temperature that reports thermal runaway, above the ambient; 150 degC: limit of "
+                              "dimensional stability of GCr15"),
+                          {"thermal.ambient_temperature"}));
+  struct Path {
+    const char* name;
+    std::optional<double> ThermalResistanceOverrides::*member;
+    const char* what;
+    bool convection;  // recomputed from the surface speed when not fixed
+  };
+  const Path paths[] = {
+      {"rotor_ring", &ThermalResistanceOverrides::rotor_ring, "rotor journal to inner ring through the contact",
+       false},
+      {"ring_balls", &ThermalResistanceOverrides::ring_balls, "inner ring to balls (ball/raceway constriction)",
+       false},
+      {"balls_outer", &ThermalResistanceOverrides::balls_outer, "balls to outer ring", false},
+      {"outer_housing", &ThermalResistanceOverrides::outer_housing, "outer ring to housing through the fit", false},
+      {"housing_ambient", &ThermalResistanceOverrides::housing_ambient, "housing to ambient air (natural convection)",
+       false},
+      {"rotor_shaft", &ThermalResistanceOverrides::rotor_shaft,
+       "journal region to the rest of the rotor (a 3000 kg sink at ambient)", false},
+      {"rotor_ambient", &ThermalResistanceOverrides::rotor_ambient, "journal surface to air (rotating cylinder)",
+       true},
+      {"ring_ambient", &ThermalResistanceOverrides::ring_ambient, "inner-ring faces to air (rotating)", true},
+  };
+  for (const Path& path : paths) {
+    k.push_back(Derived(std::string("thermal.resistance.") + path.name,
+                        Field(&P::model, &M::thermal, &H::resistance, path.member), D::kThermalResistance,
+                        Between(0, true, kInfinity, true, "> 0 (use a large value to cut a path)"),
+                        std::string("thermal resistance of the path ") + path.what,
+                        path.convection ? "by the thermal network from geometry and the surface speed (MODEL §5)"
+                                        : "by the thermal network from geometry and materials (MODEL §5)"));
+  }
+
+  k.push_back(Key("environment.gravity", Field(&P::model, &M::environment, &EnvironmentParameters::gravity),
+                  D::kAcceleration, AtLeast(0), "gravitational acceleration, along -z"));
+
+  // integration and summary
+  k.push_back(Key("simulation.duration", Field(&P::options, &O::duration), D::kTime, Above(0),
+                  "simulated time after the magnetic bearings let go"));
+  k.push_back(WithRelated(Key("simulation.output_interval", Field(&P::options, &O::output_interval), D::kTime,
+                              Above(0), "time step of the time series (dense output), at most the duration"),
+                          {"simulation.duration"}));
+  k.push_back(Key("simulation.relative_tolerance", Field(&P::options, &O::relative_tolerance),
+                  D::kDimensionless, Between(0, true, 1e-2, false),
+                  "CVODES relative tolerance; absolute tolerances scale from it"));
+  k.push_back(Key("simulation.settle_fraction", Field(&P::options, &O::settle_fraction), D::kDimensionless,
+                  Between(0, true, 1, false), "last part of the run over which the settled metrics are taken"));
+  k.push_back(Key("simulation.max_steps", Field(&P::options, &O::max_steps), D::kDimensionless, AtLeast(1),
+                  "integrator step budget for the whole run"));
+  return k;
+}
+
+}  // namespace
+
+bool Range::Contains(double value) const {
+  if (low_open ? !(value > low) : !(value >= low)) return false;
+  if (high_open ? !(value < high) : !(value <= high)) return false;
+  return true;
+}
+
+std::string Range::Describe(std::string_view unit) const {
+  if (!text.empty()) return text;
+  const bool has_low = std::isfinite(low);
+  const bool has_high = std::isfinite(high);
+  // the unit only where a bound is not zero ("> 0" reads the same in every unit)
+  auto with_unit = [&](double bound) {
+    std::string s = FormatNumber(bound);
+    if (bound != 0.0 && !unit.empty()) s += " " + std::string(unit);
+    return s;
+  };
+  if (has_low && has_high) {
+    std::string s = fmt::format("in {}{}, {}{}", low_open ? "(" : "[", FormatNumber(low), FormatNumber(high),
+                                high_open ? ")" : "]");
+    if (!unit.empty()) s += " " + std::string(unit);
+    return s;
+  }
+  if (has_low) return fmt::format("{} {}", low_open ? ">" : ">=", with_unit(low));
+  if (has_high) return fmt::format("{} {}", high_open ? "<" : "<=", with_unit(high));
+  return "any number";
+}
+
+const std::vector<KeySpec>& ModelKeys() {
+  static const std::vector<KeySpec> keys = BuildModelKeys();
+  return keys;
+}
+
+const KeySpec* FindKey(std::string_view key) {
+  for (const KeySpec& spec : ModelKeys())
+    if (spec.key == key) return &spec;
+  return nullptr;
+}
+
+std::string FormatNumber(double value) { return fmt::format("{}", value); }
+
+std::string FormatValue(const KeySpec& spec, const KeyValue& value) {
+  if (!value) return "derived";
+  switch (spec.kind) {
+    case ValueKind::kBool:
+      return *value != 0.0 ? "true" : "false";
+    case ValueKind::kEnum: {
+      const auto index = static_cast<std::size_t>(*value);
+      if (index >= spec.enum_names.size()) throw std::logic_error(spec.key + ": enum index out of range");
+      return spec.enum_names[index];
+    }
+    case ValueKind::kInteger:
+      return fmt::format("{}", static_cast<long long>(*value));
+    case ValueKind::kNumber:
+    case ValueKind::kDerivedNumber:
+      return FormatNumber(*value);
+  }
+  return FormatNumber(*value);
+}
+
+bool SameParameters(const StudyParameters& a, const StudyParameters& b) {
+  for (const KeySpec& spec : ModelKeys())
+    if (spec.get(a) != spec.get(b)) return false;
+  return true;
+}
+
+}  // namespace tdb::cli

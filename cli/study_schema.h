@@ -1,0 +1,88 @@
+// The key registry of study files: one entry per model key (every field of ModelParameters and
+// SimulationOptions), with its kind, default, SI unit, allowed range, meaning, and accessors into the structs.
+//
+// Defaults are read from default-constructed structs, never written here a second time, so core/parameters.h
+// stays the one place a default lives. The dotted names are the contract of INTERFACE.md.
+#ifndef TDB_CLI_STUDY_SCHEMA_H_
+#define TDB_CLI_STUDY_SCHEMA_H_
+
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cli/units.h"
+#include "core/parameters.h"
+
+namespace tdb::cli {
+
+// Everything a study file sets that the core consumes.
+struct StudyParameters {
+  ModelParameters model;
+  SimulationOptions options;
+};
+
+enum class ValueKind {
+  kNumber,         // double
+  kInteger,        // int or long
+  kBool,           // true / false
+  kEnum,           // one of `enum_names`
+  kDerivedNumber,  // std::optional<double>: empty means "derived from other keys" (ResolveDerivedDefaults)
+};
+
+// The allowed values of a number: an interval with open or closed ends (infinite ends are open).
+struct Range {
+  double low = -std::numeric_limits<double>::infinity();
+  bool low_open = true;
+  double high = std::numeric_limits<double>::infinity();
+  bool high_open = true;
+  // how to say the rule when numbers would read badly (e.g. "in (0, pi/2) rad"); empty: from the bounds
+  std::string text;
+
+  bool Contains(double value) const;
+  // "> 0", ">= 0", "in (0, 1]", "<= 1e-2" with the SI unit where it helps
+  std::string Describe(std::string_view unit) const;
+};
+
+// A key's value in SI as one type for all kinds: numbers as is, integers exactly, bools 0/1, enums as the
+// index into enum_names, an empty optional for "derived".
+using KeyValue = std::optional<double>;
+
+struct KeySpec {
+  std::string key;  // dotted path, e.g. "tdb.radial_clearance"
+  ValueKind kind = ValueKind::kNumber;
+  Dimension dimension = Dimension::kDimensionless;
+  Range range;
+  std::vector<std::string> enum_names;  // in the order of the C++ enumerators
+  std::string meaning;                  // one line: what it is and where its default comes from
+  std::string derived;                  // kDerivedNumber: how the default is derived
+  // keys a cross-field rule of this key involves: where to point when this key kept its default
+  std::vector<std::string> related;
+  std::function<KeyValue(const StudyParameters&)> get;
+  std::function<void(StudyParameters&, KeyValue)> set;
+
+  KeyValue Default() const { return get(StudyParameters{}); }
+  std::string_view SiUnit() const { return SiUnitName(dimension); }
+};
+
+// Every model key, grouped by section in the order they are written to a study (groups are contiguous).
+const std::vector<KeySpec>& ModelKeys();
+
+// The entry for a dotted key, or nullptr.
+const KeySpec* FindKey(std::string_view key);
+
+// The value as a study file writes it: shortest round-trip number ("0.0003", "5000000000"), integer, true/false,
+// enum name, "derived" for an empty optional.
+std::string FormatValue(const KeySpec& spec, const KeyValue& value);
+
+// A number written with the shortest representation that reads back to the same double.
+std::string FormatNumber(double value);
+
+// Whether two parameter sets agree on every registered key (the structs have no operator==).
+bool SameParameters(const StudyParameters& a, const StudyParameters& b);
+
+}  // namespace tdb::cli
+
+#endif  // TDB_CLI_STUDY_SCHEMA_H_

@@ -1,0 +1,236 @@
+#include "cli/units.h"
+
+#include <charconv>
+#include <cmath>
+#include <system_error>
+
+#include "core/parameters.h"
+
+namespace tdb::cli {
+namespace {
+
+bool IsDigit(char c) { return c >= '0' && c <= '9'; }
+
+// Length of the decimal number at the start of `text` (sign, digits, fraction, exponent), 0 if none.
+std::size_t NumberPrefixLength(std::string_view text) {
+  std::size_t i = 0;
+  const std::size_t n = text.size();
+  if (i < n && (text[i] == '+' || text[i] == '-')) ++i;
+  std::size_t digits = 0;
+  while (i < n && IsDigit(text[i])) ++i, ++digits;
+  if (i < n && text[i] == '.') {
+    ++i;
+    while (i < n && IsDigit(text[i])) ++i, ++digits;
+  }
+  if (digits == 0) return 0;
+  // an exponent only when digits follow, so that "3 e" is a number and a unit rather than a broken number
+  if (i < n && (text[i] == 'e' || text[i] == 'E')) {
+    std::size_t j = i + 1;
+    if (j < n && (text[j] == '+' || text[j] == '-')) ++j;
+    if (j < n && IsDigit(text[j])) {
+      while (j < n && IsDigit(text[j])) ++j;
+      i = j;
+    }
+  }
+  return i;
+}
+
+// a unit of scale 10^power
+Unit Decimal(std::string_view name, Dimension dimension, int power, double stiffness_exponent = 0.0) {
+  return {name, dimension, std::pow(10.0, power), 0.0, stiffness_exponent, true, power};
+}
+
+// a unit of any other scale (and offset)
+Unit Scaled(std::string_view name, Dimension dimension, double scale, double offset = 0.0,
+            double stiffness_exponent = 0.0) {
+  return {name, dimension, scale, offset, stiffness_exponent, false, 0};
+}
+
+}  // namespace
+
+const std::vector<Unit>& AllUnits() {
+  using D = Dimension;
+  static const std::vector<Unit> units = {
+      Decimal("m", D::kLength, 0),
+      Decimal("mm", D::kLength, -3),
+      Decimal("um", D::kLength, -6),
+      Decimal("s", D::kTime, 0),
+      Decimal("ms", D::kTime, -3),
+      Decimal("kg", D::kMass, 0),
+      Decimal("g", D::kMass, -3),
+      Decimal("N", D::kForce, 0),
+      Decimal("kN", D::kForce, 3),
+      Decimal("N*m", D::kTorque, 0),
+      Decimal("N/m", D::kStiffness, 0, 1.0),
+      Decimal("N/mm", D::kStiffness, 3, 1.0),
+      Decimal("N/m^1.5", D::kHertzStiffness, 0, 1.5),
+      // 1 mm^-1.5 = (1e3)^1.5 m^-1.5 = 10^4.5 m^-1.5: not a power of ten
+      Scaled("N/mm^1.5", D::kHertzStiffness, std::pow(10.0, 4.5), 0.0, 1.5),
+      Decimal("N*s/m", D::kDamping, 0),
+      Decimal("rad", D::kAngle, 0),
+      Scaled("deg", D::kAngle, kPi / 180.0),
+      Decimal("rad/s", D::kAngularSpeed, 0),
+      Scaled("rpm", D::kAngularSpeed, kRpm),
+      Scaled("r/min", D::kAngularSpeed, kRpm),  // the paper's spelling
+      Scaled("Hz", D::kAngularSpeed, 2.0 * kPi),  // revolutions per second
+      Decimal("m/s", D::kVelocity, 0),
+      Decimal("mm/s", D::kVelocity, -3),
+      Decimal("m/s^2", D::kAcceleration, 0),
+      Decimal("Pa", D::kPressure, 0),
+      Decimal("MPa", D::kPressure, 6),
+      Decimal("GPa", D::kPressure, 9),
+      Decimal("K", D::kTemperature, 0),
+      Scaled("degC", D::kTemperature, 1.0, 273.15),
+      Decimal("W/(m*K)", D::kThermalConductivity, 0),
+      Decimal("J/(kg*K)", D::kSpecificHeat, 0),
+      Decimal("1/K", D::kThermalExpansion, 0),
+      Decimal("kg/m^3", D::kDensity, 0),
+      Decimal("kg*m^2", D::kInertia, 0),
+      Decimal("m^2/s", D::kKinematicViscosity, 0),
+      Decimal("mm^2/s", D::kKinematicViscosity, -6),
+      Decimal("s/m", D::kSlowness, 0),
+      Decimal("m^2", D::kArea, 0),
+      Decimal("mm^2", D::kArea, -6),
+      Decimal("W/(m^2*K)", D::kHeatTransfer, 0),
+      Decimal("K/W", D::kThermalResistance, 0),
+  };
+  return units;
+}
+
+const Unit* FindUnit(std::string_view name) {
+  for (const Unit& unit : AllUnits())
+    if (unit.name == name) return &unit;
+  return nullptr;
+}
+
+std::string_view SiUnitName(Dimension dimension) {
+  switch (dimension) {
+    case Dimension::kDimensionless: return "";
+    case Dimension::kLength: return "m";
+    case Dimension::kTime: return "s";
+    case Dimension::kMass: return "kg";
+    case Dimension::kForce: return "N";
+    case Dimension::kTorque: return "N*m";
+    case Dimension::kStiffness: return "N/m";
+    case Dimension::kHertzStiffness: return "N/m^1.5";
+    case Dimension::kContactStiffness: return "N/m^n";
+    case Dimension::kDamping: return "N*s/m";
+    case Dimension::kAngle: return "rad";
+    case Dimension::kAngularSpeed: return "rad/s";
+    case Dimension::kVelocity: return "m/s";
+    case Dimension::kAcceleration: return "m/s^2";
+    case Dimension::kPressure: return "Pa";
+    case Dimension::kTemperature: return "K";
+    case Dimension::kThermalConductivity: return "W/(m*K)";
+    case Dimension::kSpecificHeat: return "J/(kg*K)";
+    case Dimension::kThermalExpansion: return "1/K";
+    case Dimension::kDensity: return "kg/m^3";
+    case Dimension::kInertia: return "kg*m^2";
+    case Dimension::kKinematicViscosity: return "m^2/s";
+    case Dimension::kSlowness: return "s/m";
+    case Dimension::kArea: return "m^2";
+    case Dimension::kHeatTransfer: return "W/(m^2*K)";
+    case Dimension::kThermalResistance: return "K/W";
+  }
+  return "";
+}
+
+std::string_view DimensionDescription(Dimension dimension) {
+  switch (dimension) {
+    case Dimension::kDimensionless: return "a plain number";
+    case Dimension::kLength: return "a length";
+    case Dimension::kTime: return "a time";
+    case Dimension::kMass: return "a mass";
+    case Dimension::kForce: return "a force";
+    case Dimension::kTorque: return "a torque";
+    case Dimension::kStiffness: return "a stiffness";
+    case Dimension::kHertzStiffness: return "a Hertzian stiffness";
+    case Dimension::kContactStiffness: return "a contact stiffness";
+    case Dimension::kDamping: return "a damping coefficient";
+    case Dimension::kAngle: return "an angle";
+    case Dimension::kAngularSpeed: return "an angular speed";
+    case Dimension::kVelocity: return "a velocity";
+    case Dimension::kAcceleration: return "an acceleration";
+    case Dimension::kPressure: return "a pressure";
+    case Dimension::kTemperature: return "a temperature";
+    case Dimension::kThermalConductivity: return "a thermal conductivity";
+    case Dimension::kSpecificHeat: return "a specific heat";
+    case Dimension::kThermalExpansion: return "a thermal expansion coefficient";
+    case Dimension::kDensity: return "a density";
+    case Dimension::kInertia: return "a moment of inertia";
+    case Dimension::kKinematicViscosity: return "a kinematic viscosity";
+    case Dimension::kSlowness: return "a damping factor in s/m";
+    case Dimension::kArea: return "an area";
+    case Dimension::kHeatTransfer: return "a heat transfer coefficient";
+    case Dimension::kThermalResistance: return "a thermal resistance";
+  }
+  return "";
+}
+
+std::vector<std::string_view> UnitNamesFor(Dimension dimension) {
+  std::vector<std::string_view> names;
+  for (const Unit& unit : AllUnits()) {
+    // a contact stiffness F = K delta^n takes N/m for n = 1 and N/m^1.5 for n = 1.5
+    const bool contact = dimension == Dimension::kContactStiffness &&
+                         (unit.dimension == Dimension::kStiffness || unit.dimension == Dimension::kHertzStiffness);
+    if (unit.dimension == dimension || contact) names.push_back(unit.name);
+  }
+  return names;
+}
+
+std::string JoinedUnitNamesFor(Dimension dimension) {
+  std::string joined;
+  for (std::string_view name : UnitNamesFor(dimension)) {
+    if (!joined.empty()) joined += ", ";
+    joined += name;
+  }
+  return joined;
+}
+
+double ToSi(const Unit& unit, double value) { return value * unit.scale + unit.offset; }
+
+std::optional<double> ToSi(const Unit& unit, std::string_view number_text) {
+  if (!unit.decimal) {
+    const std::optional<double> value = ParseNumber(number_text);
+    if (!value) return std::nullopt;
+    const double si = ToSi(unit, *value);
+    return std::isfinite(si) ? std::optional<double>(si) : std::nullopt;
+  }
+  // "2.5e3" in kN -> "2.5e6": the decimal number itself, rounded once
+  const std::size_t e = number_text.find_first_of("eE");
+  long exponent = unit.power_of_ten;
+  if (e != std::string_view::npos) {
+    std::string_view written = number_text.substr(e + 1);
+    if (!written.empty() && written.front() == '+') written.remove_prefix(1);
+    long value = 0;
+    const auto [end, error] = std::from_chars(written.data(), written.data() + written.size(), value);
+    if (error != std::errc() || end != written.data() + written.size()) return std::nullopt;
+    exponent += value;
+  }
+  return ParseNumber(std::string(number_text.substr(0, e)) + "e" + std::to_string(exponent));
+}
+
+std::optional<double> ParseNumber(std::string_view text) {
+  if (text.empty() || NumberPrefixLength(text) != text.size()) return std::nullopt;
+  // from_chars takes no leading '+'
+  if (text.front() == '+') text.remove_prefix(1);
+  double value = 0.0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
+
+std::optional<NumberWithUnit> SplitNumberAndUnit(std::string_view text) {
+  auto is_space = [](char c) { return c == ' ' || c == '\t'; };
+  while (!text.empty() && is_space(text.front())) text.remove_prefix(1);
+  while (!text.empty() && is_space(text.back())) text.remove_suffix(1);
+  const std::size_t length = NumberPrefixLength(text);
+  if (length == 0) return std::nullopt;
+  const std::optional<double> number = ParseNumber(text.substr(0, length));
+  if (!number) return std::nullopt;
+  std::string_view rest = text.substr(length);
+  while (!rest.empty() && is_space(rest.front())) rest.remove_prefix(1);
+  return NumberWithUnit{*number, std::string(text.substr(0, length)), std::string(rest)};
+}
+
+}  // namespace tdb::cli

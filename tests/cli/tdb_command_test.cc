@@ -1,0 +1,353 @@
+// The `tdb` executable as a user meets it: exit codes, messages with their locations, and the files a run
+// writes. Each test runs the binary in a fresh temporary folder.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+const std::string kTdb = TDB_BINARY_DIR "/bin/tdb";
+const fs::path kStudies = fs::path(TDB_SOURCE_DIR) / "studies";
+
+std::string Read(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void Write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+// shell-quoted, so that arguments with spaces ("0.3 mm") arrive as one argument
+std::string Quote(const std::string& argument) {
+  std::string quoted = "'";
+  for (char c : argument) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+struct Outcome {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+class TdbCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char pattern[] = "/tmp/tdb_command_test.XXXXXX";
+    ASSERT_NE(mkdtemp(pattern), nullptr);
+    dir_ = pattern;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // runs `tdb ARGS...` in the temporary folder
+  Outcome Tdb(const std::vector<std::string>& args) {
+    std::string command = "cd " + Quote(dir_.string()) + " && " + Quote(kTdb);
+    for (const std::string& arg : args) command += " " + Quote(arg);
+    command += " 2>" + Quote((dir_ / ".stderr").string());
+    Outcome outcome;
+    FILE* pipe = popen(command.c_str(), "r");
+    if (pipe == nullptr) return outcome;
+    char buffer[4096];
+    for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) outcome.out.append(buffer, n);
+    const int status = pclose(pipe);
+    outcome.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    outcome.err = Read(dir_ / ".stderr");
+    fs::remove(dir_ / ".stderr");
+    return outcome;
+  }
+
+  // writes `yaml` as s.yaml and checks it
+  Outcome Check(const std::string& yaml, std::vector<std::string> sets = {}) {
+    Write(dir_ / "s.yaml", yaml);
+    std::vector<std::string> args = {"check", "s.yaml"};
+    for (const std::string& set : sets) args.insert(args.end(), {"--set", set});
+    return Tdb(args);
+  }
+
+  fs::path dir_;
+};
+
+// ---- the commands and their help
+
+TEST_F(TdbCommand, Version) {
+  const Outcome o = Tdb({"--version"});
+  EXPECT_EQ(o.status, 0);
+  EXPECT_THAT(o.out, StartsWith("tdb 0.1.0 (git "));
+}
+
+TEST_F(TdbCommand, HelpForEveryCommand) {
+  const Outcome top = Tdb({"--help"});
+  EXPECT_EQ(top.status, 0);
+  for (const char* command : {"run", "check", "init", "report", "bench"}) {
+    EXPECT_THAT(top.out, HasSubstr(command));
+    const Outcome o = Tdb({command, "--help"});
+    EXPECT_EQ(o.status, 0) << command;
+    EXPECT_THAT(o.out, HasSubstr(std::string("Usage: tdb ") + command)) << command;
+  }
+  EXPECT_THAT(Tdb({"run", "--help"}).out, HasSubstr("--no-report"));
+  EXPECT_THAT(Tdb({"bench", "--help"}).out, HasSubstr("--repeat"));
+}
+
+TEST_F(TdbCommand, BadCommandLines) {
+  Outcome o = Tdb({"frob"});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.err, "tdb: unknown command 'frob' (commands: run, check, init, report, bench; see tdb --help)\n");
+  EXPECT_EQ(Tdb({}).status, 2);
+  EXPECT_EQ(Tdb({"check"}).status, 2);  // STUDY is required
+  o = Tdb({"run", "--threads", "0"});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_THAT(o.err, HasSubstr("--threads: must be an integer >= 1, got '0'"));
+  EXPECT_EQ(Tdb({"bench", "--repeat", "0"}).status, 2);
+  EXPECT_EQ(Tdb({"bench", "--duration", "-1"}).status, 2);
+  EXPECT_EQ(Tdb({"run", "--bogus"}).status, 2);
+}
+
+// ---- every error path: exit 2 and one located line on stderr
+
+struct BadStudy {
+  const char* what;
+  const char* yaml;
+  std::vector<std::string> sets;
+  const char* message;
+};
+
+TEST_F(TdbCommand, BadStudiesAreLocated) {
+  const BadStudy cases[] = {
+      {"unknown key", "rotor:\n  mass: 1\n  colour: red\n", {},
+       "s.yaml:3:3: rotor.colour: unknown key; the keys of 'rotor' are: mass, polar_inertia, eccentricity, "
+       "drop_speed (`tdb init` writes every key with its meaning)"},
+      {"misspelt key", "tdb:\n  radial_clearence: 0.3 mm\n", {},
+       "s.yaml:2:3: tdb.radial_clearence: unknown key; did you mean 'tdb.radial_clearance'?"},
+      {"misspelt key in section", "contact:\n  fricton: 0.1\n", {},
+       "s.yaml:2:3: contact.fricton: unknown key; did you mean 'contact.friction'?"},
+      {"map for a number", "rotor:\n  mass:\n    value: 3\n", {},
+       "s.yaml:3:5: rotor.mass: expected a number in kg or a string '<number> <unit>' (kg, g); got a map"},
+      {"text for a number", "rotor: {mass: abc}\n", {},
+       "s.yaml:1:15: rotor.mass: expected a number in kg or a string '<number> <unit>' (kg, g); got 'abc'"},
+      {"bool for a number", "contact: {friction: yes}\n", {},
+       "s.yaml:1:21: contact.friction: expected a number; got the boolean 'yes'"},
+      {"number for an enum", "contact: {law: 2}\n", {},
+       "s.yaml:1:16: contact.law: expected one of hunt_crossley, lankarani_nikravesh, flores, linear; got the "
+       "number 2"},
+      {"unknown unit", "tdb:\n  radial_clearance: 0.3 mmm\n", {},
+       "s.yaml:2:21: tdb.radial_clearance: unknown unit 'mmm'; tdb.radial_clearance is a length: use m, mm, um "
+       "(or a bare number in m)"},
+      {"unit of the wrong dimension", "rotor:\n  drop_speed: 3000 mm\n", {},
+       "s.yaml:2:15: rotor.drop_speed: unit 'mm' is for a length, but rotor.drop_speed is an angular speed: use "
+       "rad/s, rpm, r/min, Hz"},
+      {"out of range", "tdb:\n  axial_clearance: -1 mm\n", {},
+       "s.yaml:2:20: tdb.axial_clearance: must be > 0, got -0.001 m (written as '-1 mm')"},
+      {"end-face OD <= bore", "tdb:\n  end_face_outer_diameter: 190 mm\n", {},
+       "s.yaml:2:28: tdb.end_face_outer_diameter: must be larger than tdb.bore_diameter and at most "
+       "tdb.outer_diameter (0.19 .. 0.26 m), got 0.19 m"},
+      {"clearance <= 0", "tdb:\n  radial_clearance: 0 mm\n", {},
+       "s.yaml:2:21: tdb.radial_clearance: must be > 0, got 0 m (written as '0 mm')"},
+      {"friction < 0", "contact:\n  friction: -0.15\n", {},
+       "s.yaml:2:13: contact.friction: must be >= 0, got -0.15"},
+      {"duration <= 0", "simulation:\n  duration: -1 s\n", {},
+       "s.yaml:2:13: simulation.duration: must be > 0, got -1 s"},
+      {"clearance beyond the bore radius", "tdb:\n  radial_clearance: 100 mm\n", {},
+       "s.yaml:2:21: tdb.radial_clearance: must be > 0 and below the bore radius (0.095 m), got 0.1 m"},
+      {"malformed YAML", "rotor:\n  mass: [1, 2\n", {},
+       "s.yaml:3:1: YAML syntax error: end of sequence flow not found"},
+      {"other kind", "study:\n  kind: sweep\n", {},
+       "s.yaml:2:9: study.kind: 'sweep' is not available in this version of tdb (it arrives with the sweep issue)"},
+      {"bad --set key", "", {"tdb.radial_clearence=0.3 mm"},
+       "--set tdb.radial_clearence=0.3 mm: tdb.radial_clearence: unknown key; did you mean "
+       "'tdb.radial_clearance'?"},
+      {"bad --set value", "", {"tdb.radial_clearance=-0.3 mm"},
+       "--set tdb.radial_clearance=-0.3 mm: tdb.radial_clearance: must be > 0, got -0.0003 m (written as "
+       "'-0.3 mm')"},
+      {"bad --set unit", "", {"rotor.drop_speed=3000 rpn"},
+       "--set rotor.drop_speed=3000 rpn: rotor.drop_speed: unknown unit 'rpn'; rotor.drop_speed is an angular "
+       "speed: use rad/s, rpm, r/min, Hz (or a bare number in rad/s)"},
+      {"--set without =", "", {"rotor.mass"},
+       "--set rotor.mass: expected KEY=VALUE, e.g. --set tdb.radial_clearance=\"0.3 mm\""},
+  };
+  for (const BadStudy& c : cases) {
+    SCOPED_TRACE(c.what);
+    const Outcome o = Check(c.yaml, c.sets);
+    EXPECT_EQ(o.status, 2);
+    EXPECT_EQ(o.err, std::string(c.message) + "\n");
+    EXPECT_EQ(o.out, "");
+  }
+}
+
+TEST_F(TdbCommand, MissingFile) {
+  const Outcome o = Tdb({"check", "nothing.yaml"});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.err, "nothing.yaml: cannot open: No such file or directory\n");
+  EXPECT_EQ(Tdb({"run", "nothing.yaml"}).status, 2);
+}
+
+// A rule broken between an override and the embedded study points into the embedded study.
+TEST_F(TdbCommand, EmbeddedStudyLocations) {
+  const std::string study = Read(kStudies / "paper_3000rpm.yaml");
+  const std::size_t at = study.find("end_face_outer_diameter:");
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t line_start = study.rfind('\n', at) + 1;
+  const int line = 1 + static_cast<int>(std::count(study.begin(), study.begin() + static_cast<long>(at), '\n'));
+  const int column = static_cast<int>(at - line_start) + 1 + static_cast<int>(std::string("end_face_outer_diameter: ").size());
+  const Outcome o = Tdb({"run", "--set", "tdb.bore_diameter=215 mm", "--no-report"});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.err, "<embedded default study>:" + std::to_string(line) + ":" + std::to_string(column) +
+                       ": tdb.end_face_outer_diameter: must be larger than tdb.bore_diameter and at most "
+                       "tdb.outer_diameter (0.215 .. 0.26 m), got 0.21 m\n");
+  EXPECT_FALSE(fs::exists(dir_ / "runs"));  // nothing written for bad input
+}
+
+TEST_F(TdbCommand, OutputFolderThatCannotBeMade) {
+  Write(dir_ / "taken", "a file");
+  const Outcome o = Tdb({"run", "-o", "taken", "--set", "simulation.duration=1 ms", "--no-report"});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_THAT(o.err, StartsWith("tdb: taken: cannot create the folder: "));
+}
+
+// ---- check, init
+
+TEST_F(TdbCommand, EveryShippedStudyPassesCheckAndRoundTrips) {
+  int studies = 0;
+  for (const fs::directory_entry& entry : fs::directory_iterator(kStudies)) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++studies;
+    SCOPED_TRACE(entry.path().string());
+    const Outcome once = Tdb({"check", entry.path().string()});
+    EXPECT_EQ(once.status, 0);
+    EXPECT_EQ(once.err, "");
+    EXPECT_THAT(once.out, HasSubstr("name: \"" + entry.path().stem().string() + "\""));
+    // the effective study of the effective study is the same text
+    Write(dir_ / "effective.yaml", once.out);
+    const Outcome twice = Tdb({"check", "effective.yaml"});
+    EXPECT_EQ(twice.status, 0);
+    EXPECT_EQ(twice.out, once.out);
+  }
+  EXPECT_GE(studies, 2);
+}
+
+TEST_F(TdbCommand, InitWritesAStudyThatPassesCheck) {
+  Outcome o = Tdb({"init"});
+  EXPECT_EQ(o.status, 0);
+  ASSERT_TRUE(fs::exists(dir_ / "study.yaml"));
+  o = Tdb({"check", "study.yaml"});
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("name: \"study\""));
+
+  // every model key is in the template with a unit and a default
+  const std::string text = Read(dir_ / "study.yaml");
+  EXPECT_THAT(text, HasSubstr("  radial_clearance: 0.0003"));
+  EXPECT_THAT(text, HasSubstr("# [m] radial drop clearance h_b,r between journal and bore; paper Table 1 (default 0.0003)"));
+
+  o = Tdb({"init"});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.err, "tdb init: study.yaml: already exists (use --force to overwrite it)\n");
+  EXPECT_EQ(Tdb({"init", "--force"}).status, 0);
+
+  EXPECT_EQ(Tdb({"init", "mine.yaml"}).status, 0);
+  EXPECT_THAT(Tdb({"check", "mine.yaml"}).out, HasSubstr("name: \"mine\""));
+
+  o = Tdb({"init", "other.yaml", "--kind", "sweep"});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.err, "tdb init: --kind sweep is not available in this version of tdb (it arrives with the sweep issue)\n");
+  EXPECT_FALSE(fs::exists(dir_ / "other.yaml"));
+}
+
+TEST_F(TdbCommand, ReportIsNotInThisVersion) {
+  fs::create_directory(dir_ / "run1");
+  Outcome o = Tdb({"report", "run1"});
+  EXPECT_EQ(o.status, 1);
+  EXPECT_THAT(o.err, HasSubstr("the design-review report is not in this version of tdb yet"));
+  o = Tdb({"report", "missing"});
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.err, "tdb report: missing: cannot open: No such file or directory\n");
+}
+
+// ---- run (needs the simulator)
+
+TEST_F(TdbCommand, RunWritesTheThreeFiles) {
+  Write(dir_ / "short.yaml", "study: {name: short}\nsimulation: {duration: 20 ms}\n");
+  const Outcome o = Tdb({"run", "short.yaml", "-o", "out", "--quiet"});
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_EQ(o.out, "");  // --quiet
+  EXPECT_EQ(o.err,
+            "tdb: report.html not written: the design-review report is not in this version yet (use --no-report "
+            "to silence)\n");
+
+  // exactly the three files: no temporary file left behind
+  std::vector<std::string> files;
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir_ / "out"))
+    files.push_back(entry.path().filename().string());
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(files, (std::vector<std::string>{"study.yaml", "summary.json", "timeseries.csv"}));
+
+  // study.yaml is the effective study, and running it repeats the run
+  EXPECT_EQ(Read(dir_ / "out" / "study.yaml"), Tdb({"check", "short.yaml"}).out);
+
+  const nlohmann::json summary = nlohmann::json::parse(Read(dir_ / "out" / "summary.json"));
+  EXPECT_EQ(summary["study"], "short");
+  EXPECT_EQ(summary["kind"], "simulate");
+  EXPECT_EQ(summary["status"], "ok");
+  EXPECT_TRUE(summary["message"].is_string());
+  EXPECT_THAT(summary["tool"]["version"].get<std::string>(), StartsWith("0.1.0"));
+  EXPECT_TRUE(summary["tool"]["git"].is_string());
+  const nlohmann::json& metrics = summary["metrics"];
+  for (const char* name :
+       {"first_axial_impact_s", "peak_axial_force_N", "peak_axial_force_time_s", "peak_radial_force_N",
+        "peak_radial_force_time_s", "settled_radial_force_N", "orbit_radius_m", "whirl_speed_rad_s",
+        "rotor_speed_rad_s", "ring_speed_rad_s", "whirl_ratio", "whirl_state", "directivity_index",
+        "radial_contact_fraction", "ring_spinup_time_s", "peak_contact_stress_Pa", "dissipated_energy_J",
+        "energy_residual", "solver"})
+    EXPECT_TRUE(metrics.contains(name)) << name;
+  EXPECT_TRUE(metrics["whirl_state"].is_string());
+  EXPECT_TRUE(metrics["dissipated_energy_J"].is_object());
+  for (const char* name : {"steps", "rhs_evaluations", "jacobian_evaluations", "events", "wall_time_s"})
+    EXPECT_TRUE(metrics["solver"].contains(name)) << name;
+  EXPECT_GT(metrics["solver"]["steps"].get<long>(), 0);
+  // the rotor falls 0.3 mm onto the end face after sqrt(2 c_a / g) = 7.8 ms (MODEL §10)
+  EXPECT_NEAR(metrics["first_axial_impact_s"].get<double>(), 7.82e-3, 0.2e-3);
+
+  const std::string csv = Read(dir_ / "out" / "timeseries.csv");
+  const std::string header = csv.substr(0, csv.find('\n'));
+  EXPECT_THAT(header, StartsWith("t [s],"));
+  for (const char* column : {"x [m]", "y [m]", "z [m]", "rotor_speed [rad/s]", "ring_speed [rad/s]",
+                             "whirl_speed [rad/s]", "radial_force [N]", "axial_force [N]"})
+    EXPECT_THAT(header, HasSubstr(column));
+  // 20 ms at 0.1 ms: 201 rows after the header
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 202);
+}
+
+TEST_F(TdbCommand, RunTheEmbeddedStudyIntoRunsName) {
+  const Outcome o = Tdb({"run", "--set", "simulation.duration=10 ms", "--no-report"});
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_EQ(o.err, "");  // --no-report
+  EXPECT_THAT(o.out, HasSubstr("runs/paper_3000rpm/"));
+  EXPECT_TRUE(fs::exists(dir_ / "runs" / "paper_3000rpm" / "summary.json"));
+  EXPECT_TRUE(fs::exists(dir_ / "runs" / "paper_3000rpm" / "timeseries.csv"));
+  // the embedded study is the shipped file
+  EXPECT_EQ(Read(dir_ / "runs" / "paper_3000rpm" / "study.yaml"),
+            Tdb({"check", (kStudies / "paper_3000rpm.yaml").string(), "--set", "simulation.duration=10 ms"}).out);
+}
+
+TEST_F(TdbCommand, BenchPrintsMedians) {
+  const Outcome o = Tdb({"bench", "--repeat", "1", "--duration", "0.01"});
+  ASSERT_EQ(o.status, 0) << o.err;
+  for (const char* row : {"median", "wall time per simulated second [s]", "steps", "rhs evaluations",
+                          "jacobian evaluations", "peak axial force [N]", "peak radial force [N]", "whirl state"})
+    EXPECT_THAT(o.out, HasSubstr(row));
+}
+
+}  // namespace

@@ -1,0 +1,174 @@
+// The unit conversion table of study files: each unit, a value, the SI result.
+#include "cli/units.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+namespace tdb::cli {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Conversion {
+  const char* unit;
+  double value;
+  double si;
+  Dimension dimension;
+};
+
+// Hand-checked SI values (not computed by the code under test).
+const Conversion kTable[] = {
+    {"m", 0.19, 0.19, Dimension::kLength},
+    {"mm", 0.3, 0.3e-3, Dimension::kLength},
+    {"um", 5, 5e-6, Dimension::kLength},
+    {"s", 1, 1, Dimension::kTime},
+    {"ms", 7.82, 7.82e-3, Dimension::kTime},
+    {"kg", 3000, 3000, Dimension::kMass},
+    {"g", 1190, 1.19, Dimension::kMass},
+    {"N", 1e5, 1e5, Dimension::kForce},
+    {"kN", 29.43, 29430, Dimension::kForce},
+    {"N*m", 12, 12, Dimension::kTorque},
+    {"N/m", 8.335e8, 8.335e8, Dimension::kStiffness},
+    {"N/mm", 2e6, 2e9, Dimension::kStiffness},
+    {"N/m^1.5", 2.5e12, 2.5e12, Dimension::kHertzStiffness},
+    {"N/mm^1.5", 1, 31622.776601683792, Dimension::kHertzStiffness},  // 1000^1.5
+    {"N*s/m", 5e3, 5e3, Dimension::kDamping},
+    {"rad", 0.5, 0.5, Dimension::kAngle},
+    {"deg", 25, 0.43633231299858238, Dimension::kAngle},
+    {"rad/s", 400, 400, Dimension::kAngularSpeed},
+    {"rpm", 3000, 314.15926535897932, Dimension::kAngularSpeed},
+    {"r/min", 6000, 628.31853071795865, Dimension::kAngularSpeed},
+    {"Hz", 50, 314.15926535897932, Dimension::kAngularSpeed},
+    {"m/s", 1e-3, 1e-3, Dimension::kVelocity},
+    {"mm/s", 1, 1e-3, Dimension::kVelocity},
+    {"m/s^2", 9.81, 9.81, Dimension::kAcceleration},
+    {"Pa", 4e9, 4e9, Dimension::kPressure},
+    {"MPa", 1500, 1.5e9, Dimension::kPressure},
+    {"GPa", 219, 219e9, Dimension::kPressure},
+    {"K", 293.15, 293.15, Dimension::kTemperature},
+    {"degC", 20, 293.15, Dimension::kTemperature},
+    {"degC", -273.15, 0, Dimension::kTemperature},
+    {"W/(m*K)", 40, 40, Dimension::kThermalConductivity},
+    {"J/(kg*K)", 450, 450, Dimension::kSpecificHeat},
+    {"1/K", 11.5e-6, 11.5e-6, Dimension::kThermalExpansion},
+    {"kg/m^3", 7830, 7830, Dimension::kDensity},
+    {"kg*m^2", 130, 130, Dimension::kInertia},
+    {"m^2/s", 20e-6, 20e-6, Dimension::kKinematicViscosity},
+    {"mm^2/s", 20, 20e-6, Dimension::kKinematicViscosity},
+    {"s/m", 0.1, 0.1, Dimension::kSlowness},
+    {"m^2", 0.15, 0.15, Dimension::kArea},
+    {"mm^2", 1500, 1.5e-3, Dimension::kArea},
+    {"W/(m^2*K)", 10, 10, Dimension::kHeatTransfer},
+    {"K/W", 0.5, 0.5, Dimension::kThermalResistance},
+};
+
+TEST(Units, ConversionTable) {
+  for (const Conversion& c : kTable) {
+    SCOPED_TRACE(c.unit);
+    const Unit* unit = FindUnit(c.unit);
+    ASSERT_NE(unit, nullptr);
+    EXPECT_EQ(unit->dimension, c.dimension);
+    EXPECT_NEAR(ToSi(*unit, c.value), c.si, 1e-12 * std::max(1.0, std::abs(c.si)));
+    EXPECT_NEAR(ToSi(*unit, fmt::format("{}", c.value)).value(), c.si, 1e-12 * std::max(1.0, std::abs(c.si)));
+  }
+}
+
+TEST(Units, EveryUnitOfTheContractIsKnown) {
+  // INTERFACE.md's list, verbatim
+  for (const char* name : {"m", "mm", "um", "s", "ms", "kg", "g", "N", "kN", "N/m", "N/mm", "N/m^1.5", "N*s/m",
+                           "rad/s", "rpm", "Hz", "Pa", "MPa", "GPa", "K", "degC", "W/(m*K)", "J/(kg*K)", "kg*m^2",
+                           "m^2/s", "mm^2/s", "s/m"})
+    EXPECT_NE(FindUnit(name), nullptr) << name;
+}
+
+TEST(Units, EveryUnitIsInTheTable) {
+  for (const Unit& unit : AllUnits()) {
+    bool found = false;
+    for (const Conversion& c : kTable) found = found || unit.name == c.unit;
+    EXPECT_TRUE(found) << unit.name << " has no row in the conversion table test";
+  }
+}
+
+TEST(Units, DecimalUnitsConvertWithoutRounding) {
+  // exactly the double the SI literal gives: the written decimal number is rounded once
+  EXPECT_EQ(ToSi(*FindUnit("mm^2/s"), "20").value(), 20e-6);
+  EXPECT_EQ(ToSi(*FindUnit("mm"), "0.3").value(), 0.3e-3);
+  EXPECT_EQ(ToSi(*FindUnit("mm"), "190").value(), 0.19);
+  EXPECT_EQ(ToSi(*FindUnit("um"), "2.5e1").value(), 25e-6);
+  EXPECT_EQ(ToSi(*FindUnit("GPa"), "219").value(), 219e9);
+  EXPECT_EQ(ToSi(*FindUnit("kN"), "1.5E+2").value(), 1.5e5);
+  EXPECT_EQ(ToSi(*FindUnit("ms"), "0.1").value(), 1e-4);
+  EXPECT_EQ(ToSi(*FindUnit("degC"), "20").value(), 293.15);
+  EXPECT_FALSE(ToSi(*FindUnit("GPa"), "1e305"));
+  for (const Unit& unit : AllUnits())
+    EXPECT_NEAR(ToSi(unit, "1.25").value(), ToSi(unit, 1.25), 1e-15 * std::abs(ToSi(unit, 1.25)) + 1e-300)
+        << unit.name;
+}
+
+TEST(Units, NamesAreCaseSensitive) {
+  EXPECT_EQ(FindUnit("MM"), nullptr);
+  EXPECT_EQ(FindUnit("Mm"), nullptr);
+  EXPECT_EQ(FindUnit("mpa"), nullptr);
+  EXPECT_EQ(FindUnit(""), nullptr);
+}
+
+TEST(Units, StiffnessUnitsCarryTheirExponent) {
+  EXPECT_EQ(FindUnit("N/m")->stiffness_exponent, 1.0);
+  EXPECT_EQ(FindUnit("N/mm")->stiffness_exponent, 1.0);
+  EXPECT_EQ(FindUnit("N/m^1.5")->stiffness_exponent, 1.5);
+  EXPECT_EQ(FindUnit("N/mm^1.5")->stiffness_exponent, 1.5);
+  EXPECT_EQ(FindUnit("N")->stiffness_exponent, 0.0);
+}
+
+TEST(Units, UnitsAllowedPerDimension) {
+  EXPECT_EQ(JoinedUnitNamesFor(Dimension::kLength), "m, mm, um");
+  EXPECT_EQ(JoinedUnitNamesFor(Dimension::kAngularSpeed), "rad/s, rpm, r/min, Hz");
+  EXPECT_EQ(JoinedUnitNamesFor(Dimension::kContactStiffness), "N/m, N/mm, N/m^1.5, N/mm^1.5");
+  EXPECT_EQ(JoinedUnitNamesFor(Dimension::kDimensionless), "");
+  EXPECT_EQ(SiUnitName(Dimension::kLength), "m");
+  EXPECT_EQ(SiUnitName(Dimension::kDimensionless), "");
+}
+
+TEST(Units, SplitNumberAndUnit) {
+  auto split = [](const char* text) { return SplitNumberAndUnit(text); };
+  ASSERT_TRUE(split("0.3 mm"));
+  EXPECT_EQ(split("0.3 mm")->number, 0.3);
+  EXPECT_EQ(split("0.3 mm")->unit, "mm");
+  EXPECT_EQ(split("0.3mm")->unit, "mm");
+  EXPECT_EQ(split("8.335e8 N/m")->number, 8.335e8);
+  EXPECT_EQ(split("8.335e8 N/m")->unit, "N/m");
+  EXPECT_EQ(split("-1e-3")->number, -1e-3);
+  EXPECT_EQ(split("-1e-3")->unit, "");
+  EXPECT_EQ(split("+5")->number, 5);
+  EXPECT_EQ(split(".5 s")->number, 0.5);
+  EXPECT_EQ(split("3 e")->unit, "e");  // an exponent needs digits
+  EXPECT_EQ(split("20 degC")->unit, "degC");
+  EXPECT_EQ(split("  2.5e12   N/m^1.5 ")->unit, "N/m^1.5");
+  EXPECT_FALSE(split("abc"));
+  EXPECT_FALSE(split("mm 0.3"));
+  EXPECT_FALSE(split(""));
+  EXPECT_FALSE(split("."));
+  EXPECT_FALSE(split("1e999"));  // not finite
+}
+
+TEST(Units, ParseNumberIsStrict) {
+  EXPECT_EQ(ParseNumber("1e9").value(), 1e9);
+  EXPECT_EQ(ParseNumber("0.0003").value(), 0.0003);
+  EXPECT_FALSE(ParseNumber("0x10"));
+  EXPECT_FALSE(ParseNumber("inf"));
+  EXPECT_FALSE(ParseNumber("nan"));
+  EXPECT_FALSE(ParseNumber("1 mm"));
+  EXPECT_FALSE(ParseNumber("1,5"));
+  EXPECT_FALSE(ParseNumber(""));
+}
+
+TEST(Units, DegreesAndRevolutions) {
+  EXPECT_NEAR(ToSi(*FindUnit("deg"), 90), kPi / 2, 1e-15);
+  EXPECT_NEAR(ToSi(*FindUnit("Hz"), 1), 2 * kPi, 1e-15);
+  EXPECT_NEAR(ToSi(*FindUnit("rpm"), 60), 2 * kPi, 1e-15);
+}
+
+}  // namespace
+}  // namespace tdb::cli
