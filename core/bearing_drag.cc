@@ -16,7 +16,7 @@ namespace {
 double ViscousTorque(const DragParameters& drag, double r_m, double omega_abs) {
   const double r_m3 = r_m * r_m * r_m;
   const double nu_omega = drag.viscosity * omega_abs;
-  if (nu_omega < 2e-4) return 128.0 * drag.f0 * r_m3;
+  if (nu_omega < kPalmgrenSwitchViscositySpeed) return 128.0 * drag.f0 * r_m3;
   return 36008.0 * drag.f0 * r_m3 * std::cbrt(nu_omega * nu_omega);
 }
 

@@ -20,6 +20,10 @@ struct BearingLoad {
 //                      f1 = 0.001 (P0/C0)^0.33, P1 = max(1.4 F_a - 0.1 F_r, F_r) for a pair and
 //                      P0 = F_r + 0.76 F_a (static equivalent load of a 25 deg pair).
 // The caller applies the sign: torque on the ring = -M SmoothSign(omega, drag.regularization_speed).
+// [m^2/s^2] nu * omega where Palmgren's M0 switches from its constant to its (nu w)^(2/3) branch (a 4 % step:
+// the integrator stops there, TouchdownModel's root functions).
+inline constexpr double kPalmgrenSwitchViscositySpeed = 2e-4;
+
 double DragTorqueMagnitude(const DragParameters& drag, double pitch_diameter, double static_load_rating,
                            double omega_abs, const BearingLoad& load);
 

@@ -245,6 +245,10 @@ void TouchdownModel::RootFunctions(const double* y, const ContactModes& modes, d
     g[kRootAxialClip] =
         ContactClipSwitch(axial_law_, g[kRootAxialGap], y[kVzi] - y[kVz], modes.axial_impact_speed);
   }
+  const DragParameters& drag = p_.tdb.drag;
+  g[kRootDragLaw] = drag.model == DragModel::kPalmgren && drag.viscosity > 0
+                        ? drag.viscosity * std::abs(y[kOmegaB]) - kPalmgrenSwitchViscositySpeed
+                        : 1.0;
 }
 
 double TouchdownModel::MechanicalEnergy(const double* y, const ContactModes& modes) const {
@@ -455,12 +459,18 @@ void TouchdownModel::Jacobian(const double* y, const ContactModes& modes, double
     const double w = std::abs(omega_b);
     const double hw = 1e-7 * std::max(w, 1.0);
     const double drag = DragTorqueMagnitude(t.drag, t.pitch_diameter, static_load_rating_, w, load);
-    const double drag_up = DragTorqueMagnitude(t.drag, t.pitch_diameter, static_load_rating_, w + hw, load);
+    // difference on the side of Palmgren's branch switch where w lies (never across its 4 % step)
+    const bool step_would_cross = t.drag.viscosity * (w + hw) >= kPalmgrenSwitchViscositySpeed &&
+                              t.drag.viscosity * w < kPalmgrenSwitchViscositySpeed;
+    const double step = step_would_cross ? -std::min(hw, w) : hw;
+    const double drag_up =
+        step != 0 ? DragTorqueMagnitude(t.drag, t.pitch_diameter, static_load_rating_, w + step, load) : drag;
     const double width = t.drag.regularization_speed;
     const double sign = SmoothSign(omega_b, width);
     // d(-D(|w|) S(w))/dw = -(dD/d|w| sgn(w) S + D S')
     mb += -drag * sign;
-    dmb[kOmegaB] += -((drag_up - drag) / hw * (omega_b < 0 ? -1.0 : 1.0) * sign +
+    const double slope = step != 0 ? (drag_up - drag) / step : 0.0;
+    dmb[kOmegaB] += -(slope * (omega_b < 0 ? -1.0 : 1.0) * sign +
                       drag * SmoothSignDerivative(omega_b, width));
   }
 

@@ -57,6 +57,7 @@ enum RootIndex : int {
   kRootAxialGap,    // axial penetration delta_a
   kRootRadialClip,  // the radial law's clip at zero force engages or releases
   kRootAxialClip,
+  kRootDragLaw,     // Palmgren's M0 changes branch at nu |omega_b| = 2e-4 (a 4 % step in the drag)
   kRootSize
 };
 
