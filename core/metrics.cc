@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <complex>
+#include <limits>
 #include <vector>
 
-#include <unsupported/Eigen/FFT>
+#include "core/whirl_spectrum.h"
 
 namespace tdb {
 
@@ -143,19 +143,14 @@ void ComputeSettledMetrics(const TimeSeries& series, double settle_fraction, Dro
   m->whirl_speed_rad_s = span > 0 ? unwrapped / span : 0.0;
   m->whirl_ratio = m->rotor_speed_rad_s != 0 ? m->whirl_speed_rad_s / m->rotor_speed_rad_s : kNotApplicable;
 
-  // directivity: forward vs backward power of the full spectrum of x + i y (mean removed)
-  std::vector<std::complex<double>> orbit(count), spectrum;
-  std::complex<double> mean = 0;
-  for (std::size_t i = 0; i < count; ++i) mean += std::complex<double>(x[first + i], y[first + i]);
-  mean /= static_cast<double>(count);
-  for (std::size_t i = 0; i < count; ++i) orbit[i] = std::complex<double>(x[first + i], y[first + i]) - mean;
-  Eigen::FFT<double> fft;
-  fft.fwd(spectrum, orbit);
+  // directivity: forward vs backward power of the full spectrum of x + i y over the window
+  const OrbitSpectrum spectrum =
+      FullOrbitSpectrum(series, settle_fraction, std::numeric_limits<double>::infinity());
   double forward = 0, backward = 0;
-  for (std::size_t k = 1; k < count; ++k) {
-    const double power = std::norm(spectrum[k]);
-    if (2 * k < count) forward += power;
-    else if (2 * k > count) backward += power;
+  for (std::size_t k = 0; k < spectrum.frequency_rad_s.size(); ++k) {
+    const double power = spectrum.amplitude_m[k] * spectrum.amplitude_m[k];
+    if (spectrum.frequency_rad_s[k] > 0) forward += power;
+    if (spectrum.frequency_rad_s[k] < 0) backward += power;
   }
   m->directivity_index = forward + backward > 0 ? (forward - backward) / (forward + backward) : kNotApplicable;
   m->whirl_state = ClassifyWhirl(m->radial_contact_fraction, m->whirl_ratio, m->directivity_index);
