@@ -65,6 +65,8 @@ std::vector<std::pair<std::string, double>> NamedScalarMetrics(const DropMetrics
       {"peak_radial_contact_stress_Pa", m.peak_radial_contact_stress_Pa},
       {"peak_axial_contact_pressure_Pa", m.peak_axial_contact_pressure_Pa},
       {"peak_contact_stress_Pa", m.peak_contact_stress_Pa},
+      {"ks_radial_force_N", m.ks_radial_force_N},
+      {"ks_axial_force_N", m.ks_axial_force_N},
       {"energy_residual", m.energy_residual},
   };
   for (const auto& [name, value] : m.dissipated_energy.Named()) named.emplace_back("dissipated_energy." + name, value);
@@ -82,6 +84,18 @@ std::vector<std::pair<std::string, double>> NamedScalarMetrics(const DropMetrics
   named.emplace_back("solver.events", static_cast<double>(m.solver.events));
   named.emplace_back("solver.wall_time_s", m.solver.wall_time_s);
   return named;
+}
+
+double KsAggregate(const std::vector<double>& values) {
+  if (values.empty()) return 0.0;
+  double mean = 0, peak = values.front();
+  for (double v : values) mean += v, peak = std::max(peak, v);
+  mean /= static_cast<double>(values.size());
+  if (!(mean > 0)) return peak;
+  const double rho = kKsSharpness / mean;
+  double sum = 0;
+  for (double v : values) sum += std::exp(rho * (v - peak));
+  return peak + std::log(sum) / rho;
 }
 
 WhirlState ClassifyWhirl(double radial_contact_fraction, double whirl_ratio, double directivity_index) {
@@ -105,6 +119,9 @@ void ComputeSettledMetrics(const TimeSeries& series, double settle_fraction, Dro
   const std::vector<double>& force = series.Values("radial_force");
   const std::size_t n = t.size();
   if (n < 2) return;
+
+  m->ks_radial_force_N = KsAggregate(force);
+  if (const Channel* axial = series.Find("axial_force")) m->ks_axial_force_N = KsAggregate(axial->values);
 
   // the settle window: the last settle_fraction of the run
   const double start = t.back() - settle_fraction * (t.back() - t.front());

@@ -71,6 +71,11 @@ struct DropMetrics {
   double peak_radial_contact_stress_Pa = 0;    // [Pa] Hertz line contact at the peak radial force
   double peak_axial_contact_pressure_Pa = 0;   // [Pa] mean end-face pressure at the peak axial force
   double peak_contact_stress_Pa = 0;           // [Pa] the larger of the two above
+  // [N] smooth upper bounds of the peak forces for gradient-based optimizers: the Kreisselmeier-Steinhauser
+  // aggregate (1/rho) ln(sum_i exp(rho F_i)) over the output grid, rho = kKsSharpness / mean(F) (see
+  // KsAggregate); within ln(N)/rho of the peak, differentiable in the samples
+  double ks_radial_force_N = 0;
+  double ks_axial_force_N = 0;
   DissipatedEnergy dissipated_energy;          // [J] at the end of the run
   // thermal (MODEL §5, §8), per node in ThermalNode order; NaN when the thermal model is off
   std::array<double, 5> temperature_rise_K{kNotApplicable, kNotApplicable, kNotApplicable, kNotApplicable,
@@ -88,6 +93,14 @@ struct DropMetrics {
 // Every scalar metric by its summary.json name (whirl_state as its index; dissipated energy as
 // "dissipated_energy.<mechanism>"; solver statistics as "solver.<name>"), for objectives and tables.
 std::vector<std::pair<std::string, double>> NamedScalarMetrics(const DropMetrics& metrics);
+
+// Sharpness of the KS aggregate relative to the mean of the history: the aggregate exceeds the peak by at most
+// ln(N) / rho = ln(N) mean(F) / kKsSharpness (~9 % of the mean force for 10^4 samples).
+inline constexpr double kKsSharpness = 100.0;
+
+// The Kreisselmeier-Steinhauser aggregate of a history, (1/rho) ln(sum exp(rho v_i)) with
+// rho = kKsSharpness / mean(v), evaluated shifted by the maximum (no overflow); 0 for an all-zero history.
+double KsAggregate(const std::vector<double>& values);
 
 // Classification of the settled orbit (MODEL §8) from the settle-window whirl ratio, directivity and contact
 // fraction. Exposed for unit tests on synthetic orbits.

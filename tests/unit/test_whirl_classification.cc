@@ -1,6 +1,8 @@
 // The settle-window analysis on synthetic orbits: whirl speed, ratio, directivity, contact fraction, the
 // whirl state of MODEL §8, and the full spectrum of the waterfall.
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -99,6 +101,31 @@ TEST(WhirlSpectrumTest, DominantLineIsTheWhirlSpeedWithTheOrbitRadius) {
       backward_peak = std::max(backward_peak, spectrum.amplitude_m[k]);
   EXPECT_NEAR(backward_peak, 0.1e-3, 0.016e-3);
   for (double f : spectrum.frequency_rad_s) EXPECT_LE(std::abs(f), 2000.0);
+}
+
+}  // namespace
+}  // namespace tdb
+
+namespace tdb {
+namespace {
+
+TEST(KsAggregateTest, IsASmoothUpperBoundOfThePeakWithinLnNOverRho) {
+  std::vector<double> history;
+  for (int i = 0; i < 10000; ++i) history.push_back(1e5 * (1.0 + 0.5 * std::sin(1e-3 * i)));
+  const double peak = *std::max_element(history.begin(), history.end());
+  double mean = 0;
+  for (double v : history) mean += v / history.size();
+  const double ks = KsAggregate(history);
+  EXPECT_GE(ks, peak);
+  EXPECT_LE(ks, peak + std::log(10000.0) * mean / kKsSharpness);
+  // a single sample: the value itself; all zero: zero
+  EXPECT_DOUBLE_EQ(KsAggregate({42.0}), 42.0 + std::log(1.0) * 42.0 / kKsSharpness);
+  EXPECT_EQ(KsAggregate(std::vector<double>(5, 0.0)), 0.0);
+  // smooth: a small change of one sample moves it by (at most) that change times its softmax weight
+  std::vector<double> nudged = history;
+  nudged[1234] += 1.0;
+  EXPECT_GT(KsAggregate(nudged), ks);
+  EXPECT_LT(KsAggregate(nudged) - ks, 1.0);
 }
 
 }  // namespace
