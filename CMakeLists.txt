@@ -21,6 +21,7 @@ find_package(CLI11 2.1 REQUIRED)
 find_package(fmt 9 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED)                                                 # SHA-256 of inputs in the report
 
 # warnings on for our own targets only
 function(tdb_warnings target)

@@ -13,6 +13,8 @@ add_library(tdb_cli STATIC
   atomic_file.cc
   bench.cc
   effective_study.cc
+  gnuplot.cc
+  report.cc
   results_writer.cc
   study_loader.cc
   study_schema.cc
@@ -22,7 +24,7 @@ add_library(tdb_cli STATIC
 target_include_directories(tdb_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tdb_cli
   PUBLIC tdb_core fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp)
+  PRIVATE yaml-cpp OpenSSL::Crypto)
 # on this one file only, so that a new git revision recompiles one file
 set_source_files_properties(version.cc PROPERTIES COMPILE_DEFINITIONS
   "TDB_VERSION=\"${PROJECT_VERSION}\";TDB_GIT_REVISION=\"${TDB_GIT_REVISION}\"")

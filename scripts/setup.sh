@@ -20,7 +20,7 @@ done
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev libsundials-dev libnlopt-cxx-dev coinor-libipopt-dev libceres-dev libyaml-cpp-dev
-  libcli11-dev libfmt-dev nlohmann-json3-dev gnuplot-nox libgtest-dev libgmock-dev libbenchmark-dev
+  libcli11-dev libfmt-dev nlohmann-json3-dev gnuplot-nox libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
 )
 
 missing=()

@@ -1,0 +1,28 @@
+// The design-review report: DIR/report.html, one self-contained file (plots inline as SVG, no external fonts,
+// scripts or links, print-friendly) built from what a run wrote in DIR, so that `tdb report DIR` rebuilds it
+// for a finished or an interrupted run.
+#ifndef TDB_CLI_REPORT_H_
+#define TDB_CLI_REPORT_H_
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace tdb::cli {
+
+struct ReportOutcome {
+  std::filesystem::path path;         // DIR/report.html
+  std::vector<std::string> missing;   // what the run did not write (the report says so in its text too)
+  int plots = 0;                      // SVG plots in the report
+};
+
+// Builds and writes DIR/report.html (atomically). Throws PlotError when gnuplot is missing (naming the
+// package), InputError when DIR holds no run at all (no study.yaml).
+ReportOutcome BuildReport(const std::filesystem::path& run_folder);
+
+// Lower-case hex SHA-256 of a text, for the report's provenance.
+std::string Sha256Hex(const std::string& text);
+
+}  // namespace tdb::cli
+
+#endif  // TDB_CLI_REPORT_H_

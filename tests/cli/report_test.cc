@@ -1,0 +1,119 @@
+// The design-review report of a simulate run: well formed, self-contained, its sections and six labelled SVG
+// plots; an interrupted run's report says what is missing; rendered by headless Chromium it is not blank.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "cli/report.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+const std::string kTdb = TDB_BINARY_DIR "/bin/tdb";
+
+std::string Read(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+int Count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
+
+class ReportTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    char pattern[] = "/tmp/tdb_report_test.XXXXXX";
+    ASSERT_NE(mkdtemp(pattern), nullptr);
+    run_ = fs::path(pattern) / "run";
+    const std::string command = kTdb + " run --quiet --no-report -o " + run_.string() +
+                                " --set simulation.duration=0.05 > /dev/null 2>&1";
+    ASSERT_EQ(std::system(command.c_str()), 0);
+  }
+  static void TearDownTestSuite() { fs::remove_all(run_.parent_path()); }
+  static fs::path run_;
+};
+fs::path ReportTest::run_;
+
+TEST_F(ReportTest, IsWellFormedSelfContainedAndHasItsSections) {
+  const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(run_);
+  EXPECT_TRUE(outcome.missing.empty());
+  const std::string html = Read(outcome.path);
+  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
+  // balanced structure
+  for (const char* tag : {"html", "head", "body", "table", "svg", "figure", "tr"})
+    EXPECT_EQ(Count(html, std::string("<") + tag + ">") + Count(html, std::string("<") + tag + " "),
+              Count(html, std::string("</") + tag + ">"))
+        << tag;
+  // self-contained: no URL, no external resource
+  EXPECT_THAT(html, Not(HasSubstr("http://")));
+  EXPECT_THAT(html, Not(HasSubstr("https://")));
+  EXPECT_FALSE(std::regex_search(html, std::regex(R"(\ssrc\s*=)")));
+  EXPECT_THAT(html, Not(HasSubstr("<script")));
+  EXPECT_THAT(html, Not(HasSubstr("<link")));
+  for (const char* section : {"Verdicts", "Headline results", "Drop history", "Where the energy went", "Inputs", "Solver",
+                              "Provenance"})
+    EXPECT_THAT(html, HasSubstr(std::string("<h2>") + section)) << section;
+  // the verdicts of the review and the provenance
+  EXPECT_THAT(html, HasSubstr("peak contact stress"));
+  EXPECT_THAT(html, HasSubstr("SHA-256"));
+  EXPECT_THAT(html, HasSubstr("materials.allowable_contact_stress"));
+}
+
+TEST_F(ReportTest, HasTheSixPanelsEachAValidSvgWithLabelledAxes) {
+  const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(run_);
+  EXPECT_EQ(outcome.plots, 6);
+  const std::string html = Read(outcome.path);
+  EXPECT_EQ(Count(html, "<svg"), 6);
+  EXPECT_EQ(Count(html, "</svg>"), 6);
+  // axis labels with units, as gnuplot writes them into text elements
+  for (const char* label : {"t [s]", "z [mm]", "F_a [kN]", "x [mm]", "y [mm]", "F_r [kN]", "speed [rad/s]",
+                            "temperature [°C]"})
+    EXPECT_THAT(html, HasSubstr(label)) << label;
+}
+
+TEST_F(ReportTest, AnInterruptedRunGetsAReportThatSaysWhatIsMissing) {
+  const fs::path partial = run_.parent_path() / "partial";
+  fs::create_directories(partial);
+  fs::copy_file(run_ / "study.yaml", partial / "study.yaml");
+  const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(partial);
+  ASSERT_EQ(outcome.missing.size(), 2u);
+  EXPECT_EQ(outcome.plots, 0);
+  const std::string html = Read(outcome.path);
+  EXPECT_THAT(html, HasSubstr("This run is incomplete"));
+  EXPECT_THAT(html, HasSubstr("summary.json"));
+  EXPECT_THAT(html, HasSubstr("timeseries.csv"));
+  EXPECT_THAT(html, HasSubstr("<h2>Inputs"));
+}
+
+TEST_F(ReportTest, RendersInHeadlessChromiumAsANonBlankPage) {
+  if (std::system("command -v chromium > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "chromium is not installed (scripts/test.sh installs it)";
+  const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(run_);
+  const fs::path png = run_.parent_path() / "report.png";
+  const fs::path profile = run_.parent_path() / "chromium-profile";
+  const std::string command =
+      "timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+      "--disable-background-networking --disable-component-update --disable-sync --user-data-dir=" +
+      profile.string() + " --screenshot=" + png.string() + " --window-size=1280,2000 file://" +
+      outcome.path.string() + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  ASSERT_TRUE(fs::exists(png));
+  // a blank 1280 x 2000 page compresses to ~10 kB; tables and six plots make it several times larger
+  EXPECT_GT(fs::file_size(png), 60000u);
+}
+
+}  // namespace
