@@ -1,17 +1,20 @@
 #!/usr/bin/env bash
 # Set up tdb on Debian 12: install the Debian packages that are missing, then configure and build Release.
 # Idempotent: a second run installs nothing and rebuilds only what changed.
-#   scripts/setup.sh [--deps-only] [--build-dir DIR]
+#   scripts/setup.sh [--deps-only] [--test-tools] [--build-dir DIR]
+# --test-tools also installs what the tests use beyond the build: Chromium, for the report's render test.
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_dir="$here/build"
 deps_only=0
+test_tools=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --deps-only) deps_only=1 ;;
+    --test-tools) test_tools=1 ;;
     --build-dir) build_dir=$2; shift ;;
-    *) echo "setup.sh: unknown option '$1' (allowed: --deps-only, --build-dir DIR)" >&2; exit 2 ;;
+    *) echo "setup.sh: unknown option '$1' (allowed: --deps-only, --test-tools, --build-dir DIR)" >&2; exit 2 ;;
   esac
   shift
 done
@@ -22,6 +25,7 @@ packages=(
   libeigen3-dev libsundials-dev libnlopt-cxx-dev coinor-libipopt-dev libceres-dev libyaml-cpp-dev
   libcli11-dev libfmt-dev nlohmann-json3-dev gnuplot-nox libssl-dev libgtest-dev libgmock-dev libbenchmark-dev
 )
+[ "$test_tools" -eq 1 ] && packages+=(chromium)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -3,5 +3,5 @@
 #   scripts/test.sh [ctest options, e.g. -L unit]
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-bash "$here/scripts/setup.sh"
+bash "$here/scripts/setup.sh" --test-tools
 ctest --test-dir "$here/build" --output-on-failure -j "$(nproc)" "$@"
