@@ -1,0 +1,114 @@
+// OptimizeDesign: the whole design optimization of a DesignProblem — baseline, optimizer run through the cache,
+// optimum, improvement and constraint activity — with a per-evaluation observer (for evaluations.csv) and
+// seeds (replaying that file on a rerun). Pure: the caller writes files and prints.
+//
+//   DesignProblem problem = ...;                       // variables with setters, scenarios, objective, constraints
+//   OptimizerOptions options;  options.algorithm = Algorithm::kLnCobyla;  options.max_evaluations = 60;
+//   std::vector<DesignSeed> seeds = ...;               // parsed from an earlier evaluations.csv, or empty
+//   DesignResult result = OptimizeDesign(problem, options, seeds,
+//                                        [&](const DesignEvaluationRecord& r) { if (!r.replayed) AppendCsv(r); });
+//   std::cerr << result.BriefReport();
+#ifndef TDB_OPTIM_OPTIMIZE_DESIGN_H_
+#define TDB_OPTIM_OPTIMIZE_DESIGN_H_
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/parameters.h"
+#include "optim/design_problem.h"
+#include "optim/optimizer.h"
+
+namespace tdb::optim {
+
+// One evaluated design, as the observer sees it and as evaluations.csv stores it.
+struct DesignEvaluationRecord {
+  int index = 0;          // 0 = the baseline (initial design), then in request order
+  bool replayed = false;  // from a seed: already in evaluations.csv, do not append it again
+  std::vector<double> x_si;      // [SI] per variable; write with 17 significant digits (it is the cache key)
+  std::vector<double> x_scaled;  // [-] in [0, 1] per variable
+  bool ok = false;               // every scenario simulated and every metric needed is finite
+  std::string message;           // why not ok
+  double objective = kNaN;       // [-] J (NaN when not ok)
+  std::vector<double> objective_terms;      // A[m_i] per term [metric's unit]
+  std::vector<double> constraint_values;    // A[metric] per constraint [metric's unit]
+  std::vector<double> constraint_residuals; // g per constraint [-], <= 0 satisfied
+  bool feasible = false;                    // ok and every g <= feasibility_tolerance
+  // every scenario's status and metrics; not null, valid during the observer call (copy what you keep)
+  const std::vector<ScenarioOutcome>* scenarios = nullptr;
+};
+using DesignObserver = std::function<void(const DesignEvaluationRecord&)>;
+
+// A record of an earlier run to replay: the design in SI (exactly as recorded) and every scenario's outcome
+// (matched by scenario name). Objective and constraints are recomputed from the metrics, so a seed replays
+// exactly what the evaluation gave as long as the metrics round-trip (17 significant digits).
+struct DesignSeed {
+  std::vector<double> x_si;
+  std::vector<ScenarioOutcome> scenarios;
+};
+
+// A design point in the result.
+struct DesignPoint {
+  std::vector<double> x_si;      // [SI]
+  std::vector<double> x_scaled;  // [-]
+  bool ok = false;
+  std::string message;
+  double objective = kNaN;                  // [-]
+  std::vector<double> objective_terms;      // [metric's unit] A[m_i] per term
+  std::vector<double> constraint_values;    // [metric's unit] A[metric] per constraint
+  bool feasible = false;
+  std::vector<ScenarioOutcome> scenarios;   // every scenario's metrics
+};
+
+enum class ConstraintState { kActive, kInactive, kViolated };
+const char* ConstraintStateName(ConstraintState state);  // "active", "inactive", "violated"
+
+struct ConstraintActivity {
+  std::string metric;
+  ConstraintSense sense = ConstraintSense::kAtMost;
+  double limit = 0;            // [metric's unit]
+  double value = kNaN;         // [metric's unit] the aggregate at the optimum
+  double margin = kNaN;        // [metric's unit] limit - value for <=, value - limit for >=; < 0: violated
+  double relative_margin = kNaN;  // [-] margin / scale (= -g)
+  ConstraintState state = ConstraintState::kViolated;  // violated: -g > feasibility tolerance; active: margin
+                                                       // <= active_constraint_tolerance; else inactive
+};
+
+struct DesignResult {
+  OptimizationStatus status = OptimizationStatus::kFailed;
+  std::string message;             // one line: what happened
+  std::string termination_reason;  // the solver's code
+  std::string algorithm;           // what ran, e.g. "AUGLAG(LN_BOBYQA)"
+  std::string algorithm_note;      // automatic choices (AUGLAG wrapping, substitutions)
+  std::vector<std::string> variable_names;
+  std::vector<std::string> scenario_names;
+  std::vector<std::string> term_metrics;  // the metric of each objective term
+  std::string aggregation;                // of the objective terms over the scenarios: "max" or "mean"
+  std::vector<double> references;         // the reference of each objective term [metric's unit]
+  DesignPoint baseline;            // the initial design
+  DesignPoint optimum;             // the best evaluated design (feasible first); never worse than the baseline
+  ModelParameters optimum_model;   // base model with the optimal design applied (no scenario): for best.yaml
+  double improvement_percent = kNaN;  // 100 (J_baseline - J_optimum) / |J_baseline|
+  std::vector<ConstraintActivity> constraints;  // at the optimum
+  int evaluations = 0;       // distinct designs the run asked for, the baseline included
+  int simulated = 0;         // of which simulated in this run (the rest replayed from seeds)
+  int replayed = 0;
+  int simulations = 0;       // Simulate calls in this run (= simulated x scenarios)
+  double wall_time_s = 0;    // [s]
+  double evaluations_per_second = 0;  // simulated / wall time
+  bool ok() const { return status == OptimizationStatus::kConverged || status == OptimizationStatus::kBudgetExhausted; }
+  std::string BriefReport() const;  // a few lines for a terminal: status, baseline vs optimum, constraints
+};
+
+// Runs the optimization. Order: validate (kInvalidInput with the located problem), evaluate the baseline
+// (replayed when a seed has it; a failed baseline ends the run: kFailed, or kInvalidInput when a scenario's
+// parameters are invalid), fix the references, replay the seeds into the cache, run the optimizer from the
+// baseline in scaled coordinates, report the best design evaluated. The observer gets every distinct design
+// once, the baseline first (index 0), never concurrently; an exception from it stops the optimizer and is
+// rethrown here. Nothing else throws.
+DesignResult OptimizeDesign(const DesignProblem& problem, const OptimizerOptions& options,
+                            const std::vector<DesignSeed>& seeds = {}, const DesignObserver& observer = {});
+
+}  // namespace tdb::optim
+
+#endif  // TDB_OPTIM_OPTIMIZE_DESIGN_H_
