@@ -1,0 +1,324 @@
+#include "calibration/fit_evaluation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <sstream>
+#include <system_error>
+#include <thread>
+#include <utility>
+
+#include <Eigen/Dense>
+
+namespace tdb::calibration::internal {
+namespace {
+
+std::string ChannelList(const TimeSeries& series) {
+  std::string list;
+  for (const auto& channel : series.channels) list += (list.empty() ? "" : ", ") + channel.name;
+  return list;
+}
+
+}  // namespace
+
+void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& body) {
+  if (n == 0) return;
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t i = next++; i < n; i = next++) body(i);
+  };
+  const std::size_t helpers = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(threads, 1))) - 1;
+  std::vector<std::thread> pool;
+  try {
+    for (std::size_t k = 0; k < helpers; ++k) pool.emplace_back(worker);
+  } catch (const std::system_error&) {
+    // no more threads to be had: the ones started and this one do the work
+  }
+  worker();
+  for (auto& thread : pool) thread.join();
+}
+
+Evaluator::Evaluator(const CalibrationProblem& problem, const Setup& setup, int threads)
+    : problem_(problem), setup_(setup), threads_(threads) {}
+
+bool Evaluator::BuildModel(std::size_t d, const double* u, ModelParameters* model, std::string* why) const {
+  try {
+    *model = problem_.model;
+    if (problem_.drops[d].scenario) problem_.drops[d].scenario(model);
+    for (std::size_t j = 0; j < problem_.parameters.size(); ++j)
+      problem_.parameters[j].apply(model, FromFitted(problem_.parameters[j], u[j]));
+    return true;
+  } catch (const std::exception& e) {
+    *why = std::string("setting the model threw: ") + e.what();
+  } catch (...) {
+    *why = "setting the model threw an unknown exception";
+  }
+  return false;
+}
+
+SimulationOutcome Evaluator::Run(std::size_t d, const std::vector<double>& u) const {
+  SimulationOutcome outcome;
+  ++simulations_;
+  try {
+    ModelParameters model;
+    std::string why;
+    if (BuildModel(d, u.data(), &model, &why)) {
+      auto result = std::make_shared<SimulationResult>(Simulate(model, setup_.drops[d].options));
+      if (result->ok()) {
+        outcome.residuals = Residuals(d, result->series, &why);
+        outcome.ok = why.empty();
+        outcome.result = std::move(result);
+      } else {
+        why = std::string(SimulationStatusName(result->status)) + ": " + result->message;
+      }
+    }
+    if (!outcome.ok) outcome.failure = Describe(d, u) + ": " + why;
+  } catch (const std::exception& e) {
+    outcome.ok = false;
+    outcome.failure = Describe(d, u) + ": " + e.what();
+  } catch (...) {
+    outcome.ok = false;
+    outcome.failure = Describe(d, u) + ": unknown exception";
+  }
+  if (!outcome.ok) {
+    ++failures_;
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_failure_ = outcome.failure;
+  }
+  return outcome;
+}
+
+std::vector<double> Evaluator::Residuals(std::size_t d, const TimeSeries& series, std::string* why) const {
+  const DropSetup& drop = setup_.drops[d];
+  std::vector<double> r(drop.count, 0.0);
+  const Channel* time = series.Find("t");
+  for (std::size_t index : drop.series) {
+    const SeriesTerm& term = setup_.series[index];
+    const Channel* channel = series.Find(term.channel);
+    if (!channel || !time) {
+      *why = "'" + term.channel + "' is not a simulated channel (" + ChannelList(series) + ")";
+      return {};
+    }
+    const double end = time->values.back();
+    for (std::size_t i = 0; i < term.times.size(); ++i) {
+      if (term.times[i] > end + 1e-12) {
+        *why = "the simulation ended at " + Num(end) + " s, before the measured time " + Num(term.times[i]);
+        return {};
+      }
+      const double simulated = InterpolateLinear(time->values, channel->values, term.times[i]);
+      r[term.first - drop.first + i] = (simulated - term.measured[i]) / term.sigma;
+    }
+  }
+  for (std::size_t index : drop.features) {
+    const FeatureTerm& term = setup_.features[index];
+    const std::vector<double> simulated =
+        ExtractFeature(term, term.measured.size(), SimulatedGetter(series), true);
+    for (std::size_t i = 0; i < term.measured.size(); ++i)
+      r[term.first - drop.first + i] = (simulated[i] - term.measured[i]) / term.sigma;
+  }
+  for (double value : r)
+    if (!std::isfinite(value)) {
+      *why = "a residual is not finite";
+      return {};
+    }
+  return r;
+}
+
+std::string Evaluator::Describe(std::size_t d, const std::vector<double>& u) const {
+  std::ostringstream out;
+  out << problem_.drops[d].Label(d) << " at ";
+  for (std::size_t j = 0; j < problem_.parameters.size(); ++j)
+    out << (j ? ", " : "") << problem_.parameters[j].name << " = "
+        << Num(FromFitted(problem_.parameters[j], u[j]), 6);
+  return out.str();
+}
+
+std::string Evaluator::last_failure() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return last_failure_;
+}
+
+DropsCostFunction::DropsCostFunction(const CalibrationProblem& problem, const Setup& setup, const CalibrationOptions& options,
+                  const Evaluator& evaluator)
+    : problem_(problem), setup_(setup), options_(options), evaluator_(evaluator) {
+  set_num_residuals(static_cast<int>(setup.residuals));
+  mutable_parameter_block_sizes()->push_back(static_cast<int>(setup.parameters + setup.offsets));
+  if (options.loss == RobustLoss::kHuber) loss_ = std::make_unique<ceres::HuberLoss>(options.loss_scale);
+  if (options.loss == RobustLoss::kCauchy) loss_ = std::make_unique<ceres::CauchyLoss>(options.loss_scale);
+}
+
+bool DropsCostFunction::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  try {
+    return EvaluateImpl(parameters[0], residuals, jacobians && jacobians[0] ? jacobians[0] : nullptr);
+  } catch (...) {
+    // nothing may cross into Ceres; the evaluator already catches simulation errors
+    return false;
+  }
+}
+
+double DropsCostFunction::GaussNewtonStepInStandardErrors() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const Eigen::Index n = last_jacobian_.rows(), m = last_jacobian_.cols();
+  if (n == 0 || n <= m) return kNaN;
+  const Eigen::VectorXd step = last_jacobian_.colPivHouseholderQr().solve(last_residuals_);
+  const double decrement = 0.5 * (last_jacobian_ * step).squaredNorm();
+  const double s2 = last_residuals_.squaredNorm() / static_cast<double>(n - m);
+  return s2 > 0 ? std::sqrt(2 * decrement / s2) : 0.0;
+}
+
+const CachedPoint* DropsCostFunction::Point(const std::vector<double>& u, bool with_jacobian) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return PointLocked(u, with_jacobian);
+}
+
+bool DropsCostFunction::EvaluateImpl(const double* x, double* residuals, double* jacobian) const {
+  const std::size_t p = setup_.parameters, q = setup_.offsets, n = setup_.residuals;
+  std::vector<double> u(x, x + p);
+  std::lock_guard<std::mutex> lock(mutex_);
+  const CachedPoint* point = PointLocked(u, jacobian != nullptr);
+  if (!point) return false;
+  // offsets: r += b / sigma, with the offset coordinate u_b = b / sigma
+  Eigen::VectorXd r = point->residuals;
+  for (const SeriesTerm& term : setup_.series)
+    if (term.offset >= 0)
+      r.segment(term.first, term.times.size()).array() += x[term.offset];
+  // robust loss per residual
+  Eigen::VectorXd factor = Eigen::VectorXd::Ones(n);
+  if (loss_) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double s = r(i) * r(i);
+      double rho[3];
+      loss_->Evaluate(s, rho);
+      const double root = std::sqrt(std::max(rho[0], 0.0));
+      factor(i) = s > 1e-300 && root > 0 ? rho[1] * std::abs(r(i)) / root : 1.0;
+      r(i) = std::copysign(root, r(i));
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) residuals[i] = r(i);
+  if (jacobian) {
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(
+        jacobian, static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(p + q));
+    J.setZero();
+    J.leftCols(p) = point->jacobian;
+    for (const SeriesTerm& term : setup_.series)
+      if (term.offset >= 0) J.block(term.first, term.offset, term.times.size(), 1).setOnes();
+    J = factor.asDiagonal() * J;
+    last_residuals_ = r;
+    last_jacobian_ = J;
+  }
+  return true;
+}
+
+const CachedPoint* DropsCostFunction::PointLocked(const std::vector<double>& u, bool with_jacobian) const {
+  for (auto it = cache_.begin(); it != cache_.end(); ++it) {
+    if (it->u != u) continue;
+    cache_.splice(cache_.begin(), cache_, it);  // most recent first
+    if (!with_jacobian || cache_.front().jacobian.size() > 0) return &cache_.front();
+    return Complete(&cache_.front(), true) ? &cache_.front() : nullptr;
+  }
+  CachedPoint fresh;
+  fresh.u = u;
+  if (!Complete(&fresh, with_jacobian)) return nullptr;
+  cache_.push_front(std::move(fresh));
+  // evict the oldest entry, but keep the newest point with a Jacobian (the current iterate of the fit, which
+  // the covariance asks for again after rejected candidates have pushed it back)
+  if (cache_.size() > kCacheSize) {
+    auto newest_with_jacobian = std::find_if(cache_.begin(), cache_.end(),
+                                             [](const CachedPoint& c) { return c.jacobian.size() > 0; });
+    auto victim = std::prev(cache_.end());
+    if (victim == newest_with_jacobian) --victim;
+    cache_.erase(victim);
+  }
+  return &cache_.front();
+}
+
+// fills the centre (when empty) and, when asked, the Jacobian: all simulations of this point at once
+bool DropsCostFunction::Complete(CachedPoint* point, bool with_jacobian) const {
+  const std::size_t p = setup_.parameters, n_drops = setup_.drops.size();
+  const bool need_centre = point->results.empty();
+    // the differences per coordinate: +h and -h, or one side at a bound
+  std::vector<double> plus_step(p, 0.0), minus_step(p, 0.0);
+  if (with_jacobian) {
+    for (std::size_t j = 0; j < p; ++j) {
+      const FittedParameter& parameter = problem_.parameters[j];
+      const double h = options_.difference_step, lo = FittedLower(parameter), hi = FittedUpper(parameter);
+      const double room_up = hi - point->u[j], room_down = point->u[j] - lo;
+      if (room_up >= h && room_down >= h) {
+        plus_step[j] = h, minus_step[j] = h;
+      } else if (room_up >= h) {
+        plus_step[j] = h;  // forward difference at the lower bound
+      } else if (room_down >= h) {
+        minus_step[j] = h;  // backward difference at the upper bound
+      } else {
+        plus_step[j] = std::max(room_up, 0.0), minus_step[j] = std::max(room_down, 0.0);
+      }
+    }
+  }
+  // the task list: centre per drop, then per coordinate and drop the + and - points
+  struct Task {
+    std::size_t drop;
+    int coordinate;  // -1 = centre
+    double step;     // signed
+  };
+  std::vector<Task> tasks;
+  for (std::size_t d = 0; d < n_drops && need_centre; ++d) tasks.push_back({d, -1, 0.0});
+  if (with_jacobian)
+    for (std::size_t j = 0; j < p; ++j)
+      for (std::size_t d = 0; d < n_drops; ++d) {
+        if (plus_step[j] > 0) tasks.push_back({d, static_cast<int>(j), plus_step[j]});
+        if (minus_step[j] > 0) tasks.push_back({d, static_cast<int>(j), -minus_step[j]});
+      }
+  std::vector<SimulationOutcome> outcomes(tasks.size());
+  ParallelFor(tasks.size(), evaluator_.threads(), [&](std::size_t k) {
+    std::vector<double> u = point->u;
+    if (tasks[k].coordinate >= 0) u[tasks[k].coordinate] += tasks[k].step;
+    outcomes[k] = evaluator_.Run(tasks[k].drop, u);
+  });
+  // centre
+  if (need_centre) {
+    point->results.resize(n_drops);
+    point->residuals.resize(static_cast<Eigen::Index>(setup_.residuals));
+    for (std::size_t k = 0; k < tasks.size(); ++k) {
+      if (tasks[k].coordinate >= 0) continue;
+      if (!outcomes[k].ok) {
+        point->results.clear();
+        return false;
+      }
+      const DropSetup& drop = setup_.drops[tasks[k].drop];
+      point->results[tasks[k].drop] = outcomes[k].result;
+      for (std::size_t i = 0; i < drop.count; ++i) point->residuals(drop.first + i) = outcomes[k].residuals[i];
+    }
+  }
+  if (!with_jacobian) return true;
+  // differences: pair up + and - per (coordinate, drop); one-sided with the centre when a side is missing
+  Eigen::MatrixXd jacobian(static_cast<Eigen::Index>(setup_.residuals), static_cast<Eigen::Index>(p));
+  for (std::size_t j = 0; j < p; ++j) {
+    for (std::size_t d = 0; d < n_drops; ++d) {
+      const SimulationOutcome *plus = nullptr, *minus = nullptr;
+      double h_plus = 0, h_minus = 0;
+      for (std::size_t k = 0; k < tasks.size(); ++k) {
+        if (tasks[k].coordinate != static_cast<int>(j) || tasks[k].drop != d || !outcomes[k].ok) continue;
+        if (tasks[k].step > 0) plus = &outcomes[k], h_plus = tasks[k].step;
+        if (tasks[k].step < 0) minus = &outcomes[k], h_minus = -tasks[k].step;
+      }
+      const DropSetup& drop = setup_.drops[d];
+      for (std::size_t i = 0; i < drop.count; ++i) {
+        const double centre = point->residuals(drop.first + i);
+        double derivative;
+        if (plus && minus)
+          derivative = (plus->residuals[i] - minus->residuals[i]) / (h_plus + h_minus);
+        else if (plus)
+          derivative = (plus->residuals[i] - centre) / h_plus;
+        else if (minus)
+          derivative = (centre - minus->residuals[i]) / h_minus;
+        else
+          return false;  // neither side simulated: this evaluation fails
+        jacobian(drop.first + i, j) = derivative;
+      }
+    }
+  }
+  point->jacobian = std::move(jacobian);
+  return true;
+}
+
+}  // namespace tdb::calibration::internal

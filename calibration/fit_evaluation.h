@@ -1,0 +1,120 @@
+// Internal to tdb_calibration (not a public header; it includes Ceres): the simulations of a fit and the one
+// Ceres cost function over all drops.
+#ifndef TDB_CALIBRATION_FIT_EVALUATION_H_
+#define TDB_CALIBRATION_FIT_EVALUATION_H_
+
+#include <atomic>
+#include <cstddef>
+#include <functional>
+#include <list>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <ceres/cost_function.h>
+#include <ceres/loss_function.h>
+
+#include "calibration/calibration.h"
+#include "calibration/fit_setup.h"
+#include "core/simulation.h"
+
+namespace tdb::calibration::internal {
+
+// Runs body(0) ... body(n - 1) on up to `threads` threads (this one included); `body` must not throw.
+void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& body);
+
+// One simulated drop and its raw normalized residuals (without offsets).
+struct SimulationOutcome {
+  bool ok = false;
+  std::shared_ptr<const SimulationResult> result;
+  std::vector<double> residuals;
+  std::string failure;  // drop, parameter values and reason when !ok
+};
+
+// Builds the model of a drop at given model coordinates, simulates it and computes its residuals; counts the
+// simulations and failures. Re-entrant: Run may be called from several threads.
+class Evaluator {
+ public:
+  Evaluator(const CalibrationProblem& problem, const Setup& setup, int threads);
+
+  // The model of drop d at model coordinates u (p entries): base model, scenario, fitted values. False with
+  // the reason when a setter throws.
+  bool BuildModel(std::size_t d, const double* u, ModelParameters* model, std::string* why) const;
+  // Simulates drop d at u and computes its raw residuals. Never throws.
+  SimulationOutcome Run(std::size_t d, const std::vector<double>& u) const;
+  // Raw normalized residuals (simulated - measured) / sigma of drop d, without offsets; empty with `why` set
+  // when a channel is not simulated or the run ended too early.
+  std::vector<double> Residuals(std::size_t d, const TimeSeries& series, std::string* why) const;
+
+  int threads() const { return threads_; }
+  long simulations() const { return simulations_; }
+  long failures() const { return failures_; }
+  std::string last_failure() const;
+
+ private:
+  std::string Describe(std::size_t d, const std::vector<double>& u) const;
+
+  const CalibrationProblem& problem_;
+  const Setup& setup_;
+  int threads_;
+  mutable std::atomic<long> simulations_{0};
+  mutable std::atomic<long> failures_{0};
+  mutable std::mutex mutex_;
+  mutable std::string last_failure_;
+};
+
+// One evaluated point in model coordinates: the centre simulations, raw residuals, and (when asked) the raw
+// Jacobian with respect to the model coordinates.
+struct CachedPoint {
+  std::vector<double> u;                                         // model coordinates (p)
+  std::vector<std::shared_ptr<const SimulationResult>> results;  // per drop
+  Eigen::VectorXd residuals;                                     // raw, without offsets
+  Eigen::MatrixXd jacobian;  // raw d r / d u (N x p); empty until asked
+};
+
+// The whole fit as one Ceres residual block over one parameter block (model coordinates, then offsets). Each
+// evaluation simulates every drop in parallel threads; the Jacobian by central differences of the
+// simulations (one-sided at a bound or when one side fails), the offsets' columns analytically. The robust
+// loss is applied inside, per residual, as r~ = sign(r) sqrt(rho(r^2)) so that 1/2 |r~|^2 = 1/2 sum rho(r_i^2)
+// (a Ceres loss on the single block would act on the whole sum). A few evaluated points are cached by their
+// model coordinates, so Ceres' repeated evaluations (Jacobian after an accepted candidate, the covariance)
+// and offset-only changes cost no simulation.
+class DropsCostFunction final : public ceres::CostFunction {
+ public:
+  DropsCostFunction(const CalibrationProblem& problem, const Setup& setup, const CalibrationOptions& options,
+                    const Evaluator& evaluator);
+
+  // Ceres' entry point: false when a needed simulation failed (Ceres then shortens the step). Never throws.
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+  // Length in standard errors of the Gauss-Newton step from the point of the latest Jacobian evaluation (the
+  // current iterate of the fit) to the minimum of the linearized problem: sqrt(2 decrement / s^2) with
+  // decrement = 1/2 |J dx|^2 and s^2 = |r|^2 / (N - P). NaN before any Jacobian or without residual dof.
+  double GaussNewtonStepInStandardErrors() const;
+
+  // The evaluated point at model coordinates u (simulating it when not cached); nullptr when a centre
+  // simulation (or, with the Jacobian, both sides of a difference) failed.
+  const CachedPoint* Point(const std::vector<double>& u, bool with_jacobian) const;
+
+ private:
+  bool EvaluateImpl(const double* x, double* residuals, double* jacobian) const;
+  const CachedPoint* PointLocked(const std::vector<double>& u, bool with_jacobian) const;
+  bool Complete(CachedPoint* point, bool with_jacobian) const;
+
+  static constexpr std::size_t kCacheSize = 4;
+  const CalibrationProblem& problem_;
+  const Setup& setup_;
+  const CalibrationOptions& options_;
+  const Evaluator& evaluator_;
+  std::unique_ptr<ceres::LossFunction> loss_;
+  mutable std::mutex mutex_;
+  mutable std::list<CachedPoint> cache_;
+  mutable Eigen::VectorXd last_residuals_;  // as Ceres sees them (offsets and loss applied), of the latest
+  mutable Eigen::MatrixXd last_jacobian_;   // evaluation with a Jacobian
+};
+
+}  // namespace tdb::calibration::internal
+
+#endif  // TDB_CALIBRATION_FIT_EVALUATION_H_
