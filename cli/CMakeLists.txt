@@ -7,6 +7,11 @@ set(TDB_DEFAULT_STUDY_FILE ${PROJECT_SOURCE_DIR}/studies/paper_3000rpm.yaml)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${TDB_DEFAULT_STUDY_FILE})
 file(READ ${TDB_DEFAULT_STUDY_FILE} TDB_DEFAULT_STUDY_TEXT)
 get_filename_component(TDB_DEFAULT_STUDY_NAME ${TDB_DEFAULT_STUDY_FILE} NAME_WE)
+# and the paper's waterfall, which `tdb bench --waterfall` times
+set(TDB_WATERFALL_STUDY_FILE ${PROJECT_SOURCE_DIR}/studies/paper_waterfall.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${TDB_WATERFALL_STUDY_FILE})
+file(READ ${TDB_WATERFALL_STUDY_FILE} TDB_WATERFALL_STUDY_TEXT)
+get_filename_component(TDB_WATERFALL_STUDY_NAME ${TDB_WATERFALL_STUDY_FILE} NAME_WE)
 configure_file(embedded_study.cc.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_study.cc @ONLY)
 
 add_library(tdb_cli STATIC
@@ -14,16 +19,18 @@ add_library(tdb_cli STATIC
   bench.cc
   effective_study.cc
   gnuplot.cc
+  progress_bar.cc
   report.cc
   results_writer.cc
   study_loader.cc
   study_schema.cc
+  sweep.cc
   units.cc
   version.cc
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_study.cc)
 target_include_directories(tdb_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tdb_cli
-  PUBLIC tdb_core fmt::fmt nlohmann_json::nlohmann_json
+  PUBLIC tdb_core fmt::fmt nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE yaml-cpp OpenSSL::Crypto)
 # on this one file only, so that a new git revision recompiles one file
 set_source_files_properties(version.cc PROPERTIES COMPILE_DEFINITIONS

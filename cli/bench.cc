@@ -2,11 +2,18 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <map>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
+#include "cli/atomic_file.h"
+#include "cli/embedded_study.h"
+#include "cli/results_writer.h"
+#include "cli/sweep.h"
 #include "cli/version.h"
 #include "core/simulation.h"
 
@@ -79,6 +86,115 @@ std::string BenchTable(const Study& study, const std::vector<BenchRun>& runs) {
     out += fmt::format("{:<34}{} ({} of {} runs)\n", "whirl state", most->first, most->second, runs.size());
   const auto failed = std::count_if(runs.begin(), runs.end(), [](const BenchRun& r) { return !r.ok; });
   if (failed > 0) out += fmt::format("{} of {} runs failed\n", failed, runs.size());
+  return out;
+}
+
+namespace {
+
+void NullWallTimes(nlohmann::ordered_json* json) {
+  if (json->is_object()) {
+    for (auto& [key, value] : json->items()) {
+      if (key == "wall_time_s") {
+        value = nullptr;
+      } else {
+        NullWallTimes(&value);
+      }
+    }
+  } else if (json->is_array()) {
+    for (auto& value : *json) NullWallTimes(&value);
+  }
+}
+
+}  // namespace
+
+std::string WithoutWallTimes(const std::string& summary_json) {
+  nlohmann::ordered_json json = nlohmann::ordered_json::parse(summary_json);
+  NullWallTimes(&json);
+  return json.dump(2) + "\n";
+}
+
+Study WaterfallBenchStudy(const std::string& path) {
+  Study study = path.empty() ? LoadStudyText(EmbeddedWaterfallStudyText(), "<embedded waterfall study>",
+                                             EmbeddedWaterfallStudyName())
+                             : LoadStudyFile(path);
+  if (study.kind != StudyKind::kSweep)
+    throw InputError(fmt::format("{}: study.kind: --waterfall times a sweep study, and this one is of kind '{}'",
+                                 path, StudyKindName(study.kind)));
+  return study;
+}
+
+WaterfallBenchRun RunWaterfallBenchOnce(const Study& study, int threads) {
+  // a fresh folder each time: nothing to reuse
+  std::string pattern = (std::filesystem::temp_directory_path() / "tdb_bench.XXXXXX").string();
+  if (::mkdtemp(pattern.data()) == nullptr) throw OutputError(pattern + ": cannot create a temporary folder");
+  const std::filesystem::path folder = pattern;
+  WaterfallBenchRun run;
+  run.threads = threads;
+  try {
+    const auto start = std::chrono::steady_clock::now();
+    WriteEffectiveStudy(folder, study);
+    SweepRunOptions options;
+    options.threads = threads;
+    const SweepRunOutcome outcome = RunSweep(study, folder, options);
+    run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    run.ok = outcome.ok;
+    run.message = outcome.message;
+    run.extra_drops = outcome.extra_drops;
+    run.extra_unused = outcome.extra_unused;
+    const nlohmann::json summary = nlohmann::json::parse(outcome.summary_json);
+    for (const nlohmann::json& c : summary["cases"])
+      if (c["metrics"]["solver"]["wall_time_s"].is_number())
+        run.case_time_s += c["metrics"]["solver"]["wall_time_s"].get<double>();
+    run.summary = WithoutWallTimes(outcome.summary_json);
+  } catch (...) {
+    std::error_code error;
+    std::filesystem::remove_all(folder, error);
+    throw;
+  }
+  std::error_code error;
+  std::filesystem::remove_all(folder, error);
+  return run;
+}
+
+std::string WaterfallBenchTable(const Study& study, const std::vector<WaterfallBenchRun>& serial,
+                                const std::vector<WaterfallBenchRun>& parallel) {
+  auto spread = [](const std::vector<WaterfallBenchRun>& runs, double WaterfallBenchRun::*field) {
+    std::vector<double> values;
+    for (const WaterfallBenchRun& run : runs) values.push_back(run.*field);
+    return SpreadOf(values);
+  };
+  const int threads = parallel.empty() ? 2 : parallel.front().threads;
+  std::string out = fmt::format("tdb bench --waterfall: {}, {} cases + {} extra drops, {} runs per thread count ({})\n",
+                                study.name, study.sweep.CaseCount(), serial.empty() ? 0 : serial.front().extra_drops,
+                                serial.size(), VersionLine());
+  out += fmt::format("{:<34}{:>14}{:>14}{:>14}\n", "", "median", "min", "max");
+  for (const auto* runs : {&serial, &parallel}) {
+    if (runs->empty()) continue;
+    const Spread wall = spread(*runs, &WaterfallBenchRun::wall_time_s);
+    const Spread work = spread(*runs, &WaterfallBenchRun::case_time_s);
+    const int n = runs->front().threads;
+    out += fmt::format("{:<34}{:>14.3f}{:>14.3f}{:>14.3f}\n",
+                       fmt::format("wall time, {} thread{} [s]", n, n == 1 ? "" : "s"), wall.median, wall.min,
+                       wall.max);
+    out += fmt::format("{:<34}{:>14.3f}{:>14.3f}{:>14.3f}\n", "  sum of the cases' simulations [s]", work.median,
+                       work.min, work.max);
+  }
+  if (!serial.empty() && !parallel.empty()) {
+    const double ratio = spread(serial, &WaterfallBenchRun::wall_time_s).median /
+                         spread(parallel, &WaterfallBenchRun::wall_time_s).median;
+    out += fmt::format("{:<34}{:>14.2f}\n", fmt::format("speed-up, {} threads vs 1", threads), ratio);
+    bool same = true;
+    for (const WaterfallBenchRun& run : parallel) same = same && run.summary == serial.front().summary;
+    for (const WaterfallBenchRun& run : serial) same = same && run.summary == serial.front().summary;
+    out += fmt::format("{:<34}{}\n", "summaries (wall times aside)", same ? "identical" : "DIFFER");
+    std::size_t unused = 0;
+    for (const WaterfallBenchRun& run : parallel) unused = std::max(unused, run.extra_unused);
+    if (unused > 0)
+      out += fmt::format("{:<34}{}\n", "extra drops computed ahead, unused", unused);
+  }
+  for (const auto* runs : {&serial, &parallel})
+    for (const WaterfallBenchRun& run : *runs)
+      if (!run.ok) out += fmt::format("a run on {} thread(s) failed: {}\n", run.threads, run.message);
   return out;
 }
 

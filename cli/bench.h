@@ -1,9 +1,11 @@
 // `tdb bench`: the performance benchmark. Runs one drop study several times and summarizes wall time per
 // simulated second, solver work and the headline metrics as medians, so a change in speed or in results shows
-// up in one command. The caller loops over RunBenchOnce (and may print progress between runs).
+// up in one command. The caller loops over RunBenchOnce (and may print progress between runs). With
+// --waterfall: the paper's waterfall sweep on 1 and on 2 threads, the wall time of each and the speed-up.
 #ifndef TDB_CLI_BENCH_H_
 #define TDB_CLI_BENCH_H_
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,30 @@ BenchRun RunBenchOnce(const Study& study);
 
 // The table of medians, minima and maxima over the runs.
 std::string BenchTable(const Study& study, const std::vector<BenchRun>& runs);
+
+// `tdb bench --waterfall`: a sweep study (the paper's waterfall, embedded) run as `tdb run` runs it, each time
+// into a fresh temporary folder so that every case is computed and every file written.
+struct WaterfallBenchRun {
+  int threads = 1;
+  bool ok = false;
+  std::string message;
+  double wall_time_s = 0;    // [s] the whole sweep: cases, extra drops, files
+  double case_time_s = 0;    // [s] the sum of the cases' own simulation wall times (the work to share out)
+  std::size_t extra_drops = 0, extra_unused = 0;
+  std::string summary;       // summary.json with the wall times taken out, to compare runs
+};
+
+// The embedded paper_waterfall study, or the sweep study in `path`; throws InputError when it is not a sweep.
+Study WaterfallBenchStudy(const std::string& path);
+
+WaterfallBenchRun RunWaterfallBenchOnce(const Study& study, int threads);
+
+// Medians of each thread count, their ratio, and whether the results are the same on both.
+std::string WaterfallBenchTable(const Study& study, const std::vector<WaterfallBenchRun>& serial,
+                                const std::vector<WaterfallBenchRun>& parallel);
+
+// A summary.json text with every "wall_time_s" set to null: what must not differ between two runs.
+std::string WithoutWallTimes(const std::string& summary_json);
 
 }  // namespace tdb::cli
 

@@ -100,6 +100,39 @@ std::string KeyComment(const KeySpec& spec, const StudyParameters& values, Mode 
   return comment;
 }
 
+constexpr char kToleranceComment[] = "[rad/s] bisection tolerance of the limit speed (default 25 rpm)";
+constexpr char kSpectrumComment[] =
+    "[rad/s] waterfall lines kept: |whirl speed| <= this (default: 1.5 x the largest drop speed)";
+
+// The sweep section: in the effective study every value of the grid in SI, in the template an example range.
+void WriteSweepSection(const Study& study, Mode mode, std::string* out) {
+  const SweepDefinition& sweep = study.sweep;
+  out->append("\n");
+  if (mode == Mode::kTemplate) {
+    AddLine(out, "sweep:", "the cases: a grid over one or two model keys; the sections above are the base case");
+    AddLine(out, "  parameters:", "one or two keys; the grid is their product, the first varying slowest");
+    AddLine(out, "    - key: rotor.drop_speed", "any numeric model key");
+    AddLine(out, "      from: 1000 rpm", "a range: from and to (both included) and step or count,");
+    AddLine(out, "      to: 8000 rpm", "or a list of values instead: values: [1000 rpm, 3000 rpm, 6000 rpm]");
+    AddLine(out, "      count: 15", "[-] number of values (or step: 500 rpm)");
+    AddLine(out, "  limit_speed_tolerance: 25 rpm", kToleranceComment);
+    AddLine(out, "  spectrum_max_frequency: derived", kSpectrumComment);
+    return;
+  }
+  AddLine(out, "sweep:",
+          fmt::format("{} cases: the grid of the keys below over the base case above", sweep.CaseCount()));
+  AddLine(out, "  parameters:", "the grid is their product, the first varying slowest");
+  for (const SweepParameter& parameter : sweep.parameters) {
+    const KeySpec* spec = FindKey(parameter.key);
+    AddLine(out, "    - key: " + parameter.key, spec ? UnitLabel(*spec) + " " + spec->meaning : "");
+    AddLine(out, "      values:", fmt::format("{} values", parameter.values.size()));
+    for (const double value : parameter.values)
+      AddLine(out, "        - " + (spec ? FormatValue(*spec, value) : FormatNumber(value)), "");
+  }
+  AddLine(out, "  limit_speed_tolerance: " + FormatNumber(sweep.limit_speed_tolerance), kToleranceComment);
+  AddLine(out, "  spectrum_max_frequency: " + FormatNumber(sweep.spectrum_max_frequency), kSpectrumComment);
+}
+
 std::string WriteStudy(const Study& study, Mode mode) {
   std::string out;
   if (mode == Mode::kEffective) {
@@ -118,13 +151,20 @@ std::string WriteStudy(const Study& study, Mode mode) {
     out +=
         "# A key at `derived` is computed from the others (the comment says how) unless you give a number.\n"
         "# `tdb check FILE` validates it and prints the effective study; `tdb run FILE` runs it.\n";
+    if (study.kind == StudyKind::kSweep)
+      out +=
+          "# A sweep: the model sections are the base case; the sweep section at the end says which keys vary.\n"
+          "# Each case is one drop, written to DIR/cases/NNN/; DIR/summary.json has every case and the limit\n"
+          "# speed, waterfall and force/heating trends along the drop speed. A rerun with the same -o resumes.\n";
   }
 
   out += "\n";
   AddLine(&out, "study:", SectionComment("study"));
   AddLine(&out, "  name: " + QuoteYaml(study.name), "the run writes to runs/<name>/ unless -o says otherwise");
   AddLine(&out, std::string("  kind: ") + StudyKindName(study.kind),
-          "[simulate | sweep | optimize | calibrate] what the study does; simulate: one drop");
+          study.kind == StudyKind::kSweep
+              ? "[simulate | sweep | optimize | calibrate] what the study does; sweep: a grid of drops"
+              : "[simulate | sweep | optimize | calibrate] what the study does; simulate: one drop");
   AddLine(&out, "  description: " + QuoteYaml(study.description), "free text");
 
   const StudyParameters values =
@@ -146,6 +186,7 @@ std::string WriteStudy(const Study& study, Mode mode) {
                              FormatValue(spec, spec.get(values));
     AddLine(&out, left, KeyComment(spec, values, mode));
   }
+  if (study.kind == StudyKind::kSweep) WriteSweepSection(study, mode, &out);
   return out;
 }
 
@@ -173,9 +214,10 @@ std::string QuoteYaml(const std::string& text) {
 
 std::string EffectiveStudyYaml(const Study& study) { return WriteStudy(study, Mode::kEffective); }
 
-std::string StudyTemplateYaml(const std::string& name) {
+std::string StudyTemplateYaml(const std::string& name, StudyKind kind) {
   Study study;
   study.name = name;
+  study.kind = kind;
   study.description = "";
   return WriteStudy(study, Mode::kTemplate);
 }

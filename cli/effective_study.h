@@ -9,14 +9,15 @@
 namespace tdb::cli {
 
 // Every key, in SI, with defaults filled in and derived defaults resolved (tdb::ResolveDerivedDefaults), each
-// with a `# [unit] meaning` comment. Numbers are written so that they read back to the same double: reading
+// with a `# [unit] meaning` comment; a sweep's section with every value of its grid in SI. Numbers are written so that they read back to the same double: reading
 // this text gives the same parameters, and writing those again gives the same bytes. `tdb run` writes it as
 // DIR/study.yaml and `tdb check` prints it.
 std::string EffectiveStudyYaml(const Study& study);
 
-// A commented starting study of kind simulate named `name`: every model key at its default (derived keys as
-// `derived`), grouped by section, each with `# [unit] meaning (default ...)`.
-std::string StudyTemplateYaml(const std::string& name);
+// A commented starting study named `name` of kind simulate or sweep: every model key at its default (derived
+// keys as `derived`), grouped by section, each with `# [unit] meaning (default ...)`; a sweep ends with an
+// example sweep section (the paper's waterfall range).
+std::string StudyTemplateYaml(const std::string& name, StudyKind kind = StudyKind::kSimulate);
 
 // A string as a YAML double-quoted scalar that reads back unchanged.
 std::string QuoteYaml(const std::string& text);

@@ -1,5 +1,5 @@
-// The default study built into the executable: studies/paper_3000rpm.yaml as it was at build time, so that
-// `tdb run` works without any file (INTERFACE.md).
+// The studies built into the executable. The default study: studies/paper_3000rpm.yaml as it was at build
+// time, so that `tdb run` works without any file (INTERFACE.md).
 #ifndef TDB_CLI_EMBEDDED_STUDY_H_
 #define TDB_CLI_EMBEDDED_STUDY_H_
 
@@ -7,6 +7,10 @@ namespace tdb::cli {
 
 const char* EmbeddedDefaultStudyText();
 const char* EmbeddedDefaultStudyName();  // the file's stem, the study's name when it sets none
+
+// studies/paper_waterfall.yaml as it was at build time: what `tdb bench --waterfall` times.
+const char* EmbeddedWaterfallStudyText();
+const char* EmbeddedWaterfallStudyName();
 
 }  // namespace tdb::cli
 

@@ -1,7 +1,11 @@
 // The `tdb` command: parses the command line (CLI11 lives in this file only: it costs seconds of compile time
 // per file that includes it), calls the tdb_cli library and prints what it returns. Exit codes (INTERFACE.md):
 // 0 success, 2 bad input, 3 the run failed (what was computed is written), 1 internal error.
+#include <signal.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <iostream>
@@ -14,8 +18,12 @@
 #include "cli/atomic_file.h"
 #include "cli/bench.h"
 #include "cli/effective_study.h"
+#include "cli/progress_bar.h"
 #include "cli/results_writer.h"
 #include "cli/study_loader.h"
+#include "cli/sweep.h"
+#include "cli/gnuplot.h"
+#include "cli/report.h"
 #include "cli/version.h"
 #include "core/simulation.h"
 
@@ -27,9 +35,22 @@ constexpr int kExitInternal = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitRunFailed = 3;
 
-constexpr char kNoReportLine[] =
-    "tdb: report.html not written: the design-review report is not in this version yet (use --no-report to "
-    "silence)";
+constexpr char kNoSweepReportLine[] =
+    "tdb: report.html not written: the design-review report of a sweep is not in this version yet (use "
+    "--no-report to silence)";
+
+// Builds DIR/report.html after a run; the results are already written, so a report that cannot be built
+// (gnuplot missing) is said on stderr and turns the exit code to 1 without losing anything.
+int WriteReport(const std::filesystem::path& folder, bool quiet, int exit_code) {
+  try {
+    const ReportOutcome outcome = BuildReport(folder);
+    if (!quiet) std::cout << "report: " << outcome.path.string() << "\n";
+    return exit_code;
+  } catch (const PlotError& e) {
+    std::cerr << "tdb: report.html not written: " << e.what() << "\n";
+    return exit_code == kExitOk ? kExitInternal : exit_code;
+  }
+}
 
 struct RunArguments {
   std::string study;
@@ -44,6 +65,49 @@ Study LoadStudyOrDefault(const std::string& path, const std::vector<std::string>
   return path.empty() ? LoadEmbeddedDefaultStudy(overrides) : LoadStudyFile(path, overrides);
 }
 
+// What SIGINT or SIGTERM prints before the run dies as it would have: where the finished cases are. Set before
+// the handler is installed; the handler only calls async-signal-safe functions.
+char interrupt_message[1024];
+std::size_t interrupt_length = 0;
+
+void OnInterrupt(int signal_number) {
+  if (::write(STDERR_FILENO, interrupt_message, interrupt_length) < 0) {
+    // nothing to do: the run is ending anyway
+  }
+  ::signal(signal_number, SIG_DFL);
+  ::raise(signal_number);
+}
+
+void SayOnInterrupt(const std::string& message) {
+  interrupt_length = std::min(message.size(), sizeof interrupt_message);
+  std::memcpy(interrupt_message, message.data(), interrupt_length);
+  struct sigaction action {};
+  action.sa_handler = OnInterrupt;
+  sigemptyset(&action.sa_mask);
+  ::sigaction(SIGINT, &action, nullptr);
+  ::sigaction(SIGTERM, &action, nullptr);
+}
+
+int RunSweepStudy(const RunArguments& arguments, const Study& study, const std::filesystem::path& folder,
+                  ProgressBar* progress) {
+  SayOnInterrupt("\ntdb: interrupted; the finished cases are kept in " + folder.string() +
+                 "/: run the same command again to compute the rest\n");
+  SweepRunOptions options;
+  options.threads = arguments.threads;
+  options.progress = progress;
+  const SweepRunOutcome outcome = RunSweep(study, folder, options);
+  progress->Finish();
+  if (!arguments.quiet)
+    std::cout << outcome.brief << "results: " << folder.string()
+              << "/ (study.yaml, summary.json, cases/NNN/ with each case's study.yaml, summary.json, "
+                 "timeseries.csv)\n";
+  if (!arguments.no_report) std::cerr << kNoSweepReportLine << "\n";
+  if (outcome.ok) return kExitOk;
+  std::cerr << "tdb: the sweep ran with failures: " << outcome.message << " (everything computed is in "
+            << folder.string() << "/)\n";
+  return kExitRunFailed;
+}
+
 int Run(const RunArguments& arguments) {
   const Study study = LoadStudyOrDefault(arguments.study, arguments.overrides);
   const std::filesystem::path folder =
@@ -51,29 +115,37 @@ int Run(const RunArguments& arguments) {
   CreateFolder(folder);
   // the effective study first: an interrupted run can be repeated from its folder
   WriteEffectiveStudy(folder, study);
+  // on a terminal, once the run has taken a second
+  ProgressBar progress(stderr, !arguments.quiet && ::isatty(STDERR_FILENO) == 1);
+  if (study.kind == StudyKind::kSweep) return RunSweepStudy(arguments, study, folder, &progress);
 
-  // only simulate gets this far in this version (the loader rejects the other kinds)
+  // simulate (the loader rejects the kinds this version does not run)
+  progress.Start("drop", "drop", 1);
   const SimulationResult result =
       Simulate(ResolveDerivedDefaults(study.parameters.model), study.parameters.options);
+  progress.Advance();
+  progress.Finish();
   WriteSimulationResults(folder, study, result);
   if (!arguments.quiet) {
     std::string report = result.BriefReport();
     if (!report.empty() && report.back() != '\n') report += '\n';
     std::cout << report << "results: " << folder.string() << "/ (study.yaml, summary.json, timeseries.csv)\n";
   }
-  if (!arguments.no_report) std::cerr << kNoReportLine << "\n";
+  int exit_code = kExitOk;
   switch (result.status) {
     case SimulationStatus::kOk:
-      return kExitOk;
+      break;
     case SimulationStatus::kInvalidInput:
       std::cerr << "tdb: the simulator rejected the study: " << result.message << "\n";
-      return kExitBadInput;
+      exit_code = kExitBadInput;
+      break;
     case SimulationStatus::kIntegratorFailure:
+      std::cerr << "tdb: the run failed: " << result.message << " (what was computed is in " << folder.string()
+                << "/)\n";
+      exit_code = kExitRunFailed;
       break;
   }
-  std::cerr << "tdb: the run failed: " << result.message << " (what was computed is in " << folder.string()
-            << "/)\n";
-  return kExitRunFailed;
+  return arguments.no_report ? exit_code : WriteReport(folder, arguments.quiet, exit_code);
 }
 
 int Check(const std::string& path, const std::vector<std::string>& overrides) {
@@ -83,7 +155,7 @@ int Check(const std::string& path, const std::vector<std::string>& overrides) {
 
 int Init(const std::string& path, const std::string& kind_name, bool force) {
   const StudyKind kind = ParseStudyKind(kind_name).value();  // CLI11 checked the name
-  if (kind != StudyKind::kSimulate) {
+  if (StudyKindArrivesWith(kind)[0] != '\0') {
     std::cerr << "tdb init: --kind " << kind_name << " is not available in this version of tdb (it arrives with "
               << StudyKindArrivesWith(kind) << ")\n";
     return kExitBadInput;
@@ -93,7 +165,7 @@ int Init(const std::string& path, const std::string& kind_name, bool force) {
     std::cerr << "tdb init: " << path << ": already exists (use --force to overwrite it)\n";
     return kExitBadInput;
   }
-  WriteFileAtomically(path, StudyTemplateYaml(std::filesystem::path(path).stem().string()));
+  WriteFileAtomically(path, StudyTemplateYaml(std::filesystem::path(path).stem().string(), kind));
   std::cerr << "tdb: wrote " << path << "; check it with `tdb check " << path << "`\n";
   return kExitOk;
 }
@@ -105,10 +177,18 @@ int Report(const std::string& folder) {
               << (std::filesystem::exists(folder, error) ? "Not a directory" : "No such file or directory") << "\n";
     return kExitBadInput;
   }
-  std::cerr << "tdb report: the design-review report is not in this version of tdb yet (it arrives with the "
-               "report issue); the run's results are in "
-            << folder << " (study.yaml, summary.json, timeseries.csv)\n";
-  return kExitInternal;
+  try {
+    const ReportOutcome outcome = BuildReport(folder);
+    std::cout << "report: " << outcome.path.string() << " (" << outcome.plots << " plots)\n";
+    for (const std::string& missing : outcome.missing) std::cerr << "tdb report: the run did not write " << missing << "\n";
+    return kExitOk;
+  } catch (const PlotError& e) {
+    std::cerr << "tdb report: " << e.what() << "\n";
+    return kExitInternal;
+  } catch (const ReportUnavailable& e) {
+    std::cerr << "tdb report: " << e.what() << "\n";
+    return kExitInternal;
+  }
 }
 
 int Bench(const std::string& path, int repeat, double duration) {
@@ -122,6 +202,26 @@ int Bench(const std::string& path, int repeat, double duration) {
   std::cout << BenchTable(study, runs);
   for (const BenchRun& run : runs)
     if (!run.ok) return kExitRunFailed;
+  return kExitOk;
+}
+
+// the sweep on 1 thread and on `threads`, alternately, `repeat` times each
+int BenchWaterfall(const std::string& path, int repeat, int threads, const double* duration) {
+  Study study = WaterfallBenchStudy(path);
+  if (duration) study = BenchStudy(study, *duration);
+  std::vector<WaterfallBenchRun> serial, parallel;
+  for (int i = 0; i < repeat; ++i) {
+    for (const int n : {1, threads}) {
+      const WaterfallBenchRun run = RunWaterfallBenchOnce(study, n);
+      std::cerr << "tdb bench --waterfall: run " << i + 1 << "/" << repeat << " on " << n << " thread"
+                << (n == 1 ? "" : "s") << ": " << run.wall_time_s << " s" << (run.ok ? "" : " (failed)") << "\n";
+      (n == 1 ? serial : parallel).push_back(run);
+    }
+  }
+  std::cout << WaterfallBenchTable(study, serial, parallel);
+  for (const auto* runs : {&serial, &parallel})
+    for (const WaterfallBenchRun& run : *runs)
+      if (!run.ok) return kExitRunFailed;
   return kExitOk;
 }
 
@@ -174,12 +274,15 @@ int Main(int argc, char** argv) {
   const unsigned cores = std::thread::hardware_concurrency();
   run_arguments.threads = cores > 0 ? static_cast<int>(cores) : 1;
   CLI::App* run = app.add_subcommand(
-      "run", "Run a study and write study.yaml, summary.json and timeseries.csv to its folder.");
+      "run",
+      "Run a study and write study.yaml, summary.json and timeseries.csv to its folder (a sweep: summary.json and "
+      "cases/NNN/ per case; rerun with the same -o to resume an interrupted sweep).");
   run->add_option("STUDY", run_arguments.study,
                   "study file (YAML); without it, the embedded default study (the paper's 3000 r/min drop)");
   run->add_option("-o,--output", run_arguments.output, "folder for the results (default: runs/<study name>/)");
   run->add_option("--set", run_arguments.overrides, set_help)->type_name("KEY=VALUE")->allow_extra_args(false);
-  run->add_option("--threads", run_arguments.threads, "worker threads (default: all cores; a single drop uses one)")
+  run->add_option("--threads", run_arguments.threads,
+                  "worker threads for the cases of a sweep (default: all cores; a single drop uses one)")
       ->check(AtLeastOne())
       ->type_name("N");
   run->add_flag("-q,--quiet", run_arguments.quiet, "print nothing but errors");
@@ -210,12 +313,25 @@ int Main(int argc, char** argv) {
   std::string bench_study;
   int bench_repeat = 5;
   double bench_duration = 1.0;
+  bool bench_waterfall = false;
+  int bench_threads = 2;
   CLI::App* bench = app.add_subcommand(
-      "bench", "Run the performance benchmark (the paper's 3000 r/min drop) and print medians.");
-  bench->add_option("--study", bench_study, "study file to time instead of the embedded default study")
+      "bench", "Run the performance benchmark (the paper's 3000 r/min drop, or with --waterfall the paper's "
+               "waterfall sweep on 1 and 2 threads) and print medians.");
+  bench->add_option("--study", bench_study,
+                    "study file to time instead of the embedded one (with --waterfall: a sweep study)")
       ->type_name("FILE");
-  bench->add_option("--repeat", bench_repeat, "number of runs")->check(AtLeastOne())->capture_default_str();
-  bench->add_option("--duration", bench_duration, "simulated time of each run [s]")
+  bench->add_flag("--waterfall", bench_waterfall,
+                  "time the sweep studies/paper_waterfall.yaml (embedded), as `tdb run` runs it into a fresh "
+                  "folder, on 1 thread and on --threads threads; print both medians and the speed-up");
+  bench->add_option("--threads", bench_threads, "with --waterfall: the thread count compared with 1")
+      ->check(AtLeastOne())
+      ->capture_default_str();
+  bench->add_option("--repeat", bench_repeat, "number of runs (with --waterfall: of each thread count; default 3)")
+      ->check(AtLeastOne())
+      ->capture_default_str();
+  bench->add_option("--duration", bench_duration,
+                    "simulated time of each run [s] (with --waterfall: of each case; default: the study's)")
       ->check(Positive())
       ->capture_default_str();
 
@@ -238,6 +354,9 @@ int Main(int argc, char** argv) {
     if (*check) return Check(check_study, check_overrides);
     if (*init) return Init(init_file, init_kind, init_force);
     if (*report) return Report(report_folder);
+    if (*bench && bench_waterfall)
+      return BenchWaterfall(bench_study, bench->count("--repeat") > 0 ? bench_repeat : 3, bench_threads,
+                            bench->count("--duration") > 0 ? &bench_duration : nullptr);
     if (*bench) return Bench(bench_study, bench_repeat, bench_duration);
   } catch (const InputError& error) {
     std::cerr << error.what() << "\n";

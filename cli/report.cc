@@ -322,6 +322,9 @@ ReportOutcome BuildReport(const fs::path& folder) {
   const std::optional<std::string> study_text = ReadText(folder / "study.yaml");
   if (!study_text) throw InputError((folder / "study.yaml").string() + ": cannot open: no run in this folder");
   const Study study = LoadStudyFile((folder / "study.yaml").string());
+  if (study.kind != StudyKind::kSimulate)
+    throw ReportUnavailable(std::string("the design-review report of a ") + StudyKindName(study.kind) +
+                            " study is not in this version yet (simulate runs have theirs)");
 
   const std::optional<std::string> summary_text = ReadText(folder / "summary.json");
   Json summary = Json::object();

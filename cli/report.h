@@ -5,10 +5,17 @@
 #define TDB_CLI_REPORT_H_
 
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace tdb::cli {
+
+// The report of this kind of study is not in this version yet (only simulate runs have one).
+class ReportUnavailable : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 struct ReportOutcome {
   std::filesystem::path path;         // DIR/report.html
@@ -17,7 +24,8 @@ struct ReportOutcome {
 };
 
 // Builds and writes DIR/report.html (atomically). Throws PlotError when gnuplot is missing (naming the
-// package), InputError when DIR holds no run at all (no study.yaml).
+// package), InputError when DIR holds no run at all (no study.yaml), ReportUnavailable for a kind whose report
+// is not in this version.
 ReportOutcome BuildReport(const std::filesystem::path& run_folder);
 
 // Lower-case hex SHA-256 of a text, for the report's provenance.

@@ -1,7 +1,9 @@
 #include "cli/results_writer.h"
 
+#include <algorithm>
 #include <cmath>
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
@@ -17,6 +19,8 @@ using Json = nlohmann::ordered_json;  // keeps the order of the contract, so the
 
 // not applicable (NaN) and non-finite values are null in JSON
 Json Number(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
+
+}  // namespace
 
 Json MetricsJson(const DropMetrics& m) {
   Json metrics = Json::object();
@@ -79,8 +83,6 @@ Json MetricsJson(const DropMetrics& m) {
   return metrics;
 }
 
-}  // namespace
-
 std::string SimulationSummaryJson(const Study& study, const SimulationResult& result) {
   Json summary = Json::object();
   summary["tool"] = {{"version", ToolVersion()}, {"git", GitRevision()}};
@@ -93,24 +95,36 @@ std::string SimulationSummaryJson(const Study& study, const SimulationResult& re
   return summary.dump(2) + "\n";
 }
 
-std::string TimeSeriesCsv(const TimeSeries& series) {
-  fmt::memory_buffer out;
+namespace {
+
+// The CSV text appended to `out`. A 1 s drop writes ~6 MB: the buffer is reserved once (growing it step by step
+// copied it a dozen times and cost more than the drop's integration) and numbers go straight into it.
+void AppendTimeSeriesCsv(const TimeSeries& series, fmt::memory_buffer& out) {
+  const std::size_t rows = series.size();
+  out.reserve(out.size() + (rows + 1) * std::max<std::size_t>(series.channels.size(), 1) * 20);
   for (std::size_t c = 0; c < series.channels.size(); ++c) {
     const Channel& channel = series.channels[c];
-    fmt::format_to(std::back_inserter(out), "{}{} [{}]", c == 0 ? "" : ",", channel.name,
+    fmt::format_to(fmt::appender(out), "{}{} [{}]", c == 0 ? "" : ",", channel.name,
                    channel.unit.empty() ? "-" : channel.unit);
   }
   out.push_back('\n');
-  const std::size_t rows = series.size();
   for (std::size_t i = 0; i < rows; ++i) {
     for (std::size_t c = 0; c < series.channels.size(); ++c) {
       const std::vector<double>& values = series.channels[c].values;
       if (c > 0) out.push_back(',');
-      // a channel shorter than the time grid (the run stopped early) leaves its cells empty
-      if (i < values.size()) fmt::format_to(std::back_inserter(out), "{}", values[i]);
+      // a channel shorter than the time grid (the run stopped early) leaves its cells empty; the shortest
+      // digits that read back to the same double, written straight into the buffer
+      if (i < values.size()) fmt::format_to(fmt::appender(out), FMT_COMPILE("{}"), values[i]);
     }
     out.push_back('\n');
   }
+}
+
+}  // namespace
+
+std::string TimeSeriesCsv(const TimeSeries& series) {
+  fmt::memory_buffer out;
+  AppendTimeSeriesCsv(series, out);
   return fmt::to_string(out);
 }
 
@@ -120,7 +134,11 @@ void WriteEffectiveStudy(const std::filesystem::path& folder, const Study& study
 
 void WriteSimulationResults(const std::filesystem::path& folder, const Study& study,
                             const SimulationResult& result) {
-  WriteFileAtomically(folder / "timeseries.csv", TimeSeriesCsv(result.series));
+  // one buffer per thread, kept from one drop to the next of a sweep: its pages are touched once
+  thread_local fmt::memory_buffer csv;
+  csv.clear();
+  AppendTimeSeriesCsv(result.series, csv);
+  WriteFileAtomically(folder / "timeseries.csv", std::string_view(csv.data(), csv.size()));
   // the summary last: its presence says the run's files are complete
   WriteFileAtomically(folder / "summary.json", SimulationSummaryJson(study, result));
 }

@@ -6,10 +6,16 @@
 #include <filesystem>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "cli/study_loader.h"
 #include "core/simulation.h"
 
 namespace tdb::cli {
+
+// The "metrics" object of summary.json: the DropMetrics fields under their contract names, NaN as null. A sweep
+// summary holds the same object for each case.
+nlohmann::ordered_json MetricsJson(const DropMetrics& metrics);
 
 // summary.json of a simulate study: tool, study, kind, status, message and the metrics under their contract
 // names (the DropMetrics field names); NaN ("not applicable") is written as null.

@@ -31,7 +31,7 @@ struct KindInfo {
 };
 const KindInfo kKinds[] = {
     {StudyKind::kSimulate, "simulate", ""},
-    {StudyKind::kSweep, "sweep", "the sweep issue"},
+    {StudyKind::kSweep, "sweep", ""},
     {StudyKind::kOptimize, "optimize", "the optimization issue"},
     {StudyKind::kCalibrate, "calibrate", "the calibration issue"},
 };
@@ -205,6 +205,7 @@ struct Entry {
   std::optional<NumberWithUnit> number;
   const Unit* unit = nullptr;
   KeyValue value;  // SI
+  YAML::Node node;  // a --set value as YAML read it (the sweep section takes lists and maps)
 };
 
 Shape ShapeOf(const YAML::Node& node) {
@@ -232,12 +233,55 @@ struct KindSection {
   const KindInfo* kind;
 };
 
+// One key of the sweep section, as the file or a --set wrote it (checked by the sweep passes below).
+struct SweepItem {
+  std::string name;  // below "sweep.", e.g. "parameters"
+  Location key_location;
+  Location value_location;
+  YAML::Node value;
+  std::string Key() const { return "sweep." + name; }
+};
+
 // All that the passes collect from the file and the overrides.
 struct Collected {
   std::vector<Entry> entries;  // file entries in document order, then --set entries in command-line order
   std::map<std::string, Location> sections;  // where each section of the file starts
   std::vector<KindSection> kind_sections;
+  std::vector<SweepItem> sweep_items;      // file items in document order, then --set items
+  std::optional<Location> sweep_section;  // where the sweep section starts
 };
+
+const char* const kSweepKeys[] = {"parameters", "limit_speed_tolerance", "spectrum_max_frequency"};
+
+SweepItem MakeSweepItem(const std::string& name, const Location& key_location, const YAML::Node& value,
+                        const std::string& source) {
+  SweepItem item{name, key_location, key_location, value};
+  if (!value.IsNull() && value.Mark().line >= 0) item.value_location = At(source, value.Mark());
+  return item;
+}
+
+// the sweep section, nested ("sweep: {parameters: ...}") or dotted ("sweep.parameters: ..."): kept as YAML,
+// as its parameters are lists of maps
+void CollectSweep(const std::string& key, const Location& key_location, const YAML::Node& value,
+                  const std::string& source, Collected* out) {
+  if (!out->sweep_section) out->sweep_section = key_location;
+  if (key != "sweep") {
+    out->sweep_items.push_back(MakeSweepItem(key.substr(std::string("sweep.").size()), key_location, value, source));
+    return;
+  }
+  if (value.IsNull()) return;
+  if (!value.IsMap()) {
+    std::vector<std::string> keys(std::begin(kSweepKeys), std::end(kSweepKeys));
+    Fail(MakeSweepItem(key, key_location, value, source).value_location, key,
+         fmt::format("is a section: expected its keys beneath it ({}), got {}", Join(keys),
+                     DescribeShape(ShapeOf(value), value.IsScalar() ? value.Scalar() : "")));
+  }
+  for (auto it = value.begin(); it != value.end(); ++it) {
+    const Location child_location = At(source, it->first.Mark());
+    if (!it->first.IsScalar()) Fail(child_location, key, "a key must be a plain name, got a map or list");
+    out->sweep_items.push_back(MakeSweepItem(it->first.Scalar(), child_location, it->second, source));
+  }
+}
 
 void Flatten(const YAML::Node& map, const std::string& prefix, const std::string& source, Collected* out) {
   for (auto it = map.begin(); it != map.end(); ++it) {
@@ -246,6 +290,10 @@ void Flatten(const YAML::Node& map, const std::string& prefix, const std::string
       Fail(key_location, prefix.empty() ? "study file" : prefix, "a key must be a plain name, got a map or list");
     const std::string name = it->first.Scalar();
     const std::string key = prefix.empty() ? name : prefix + "." + name;
+    if (key == "sweep" || key.rfind("sweep.", 0) == 0) {
+      CollectSweep(key, key_location, it->second, source, out);
+      continue;
+    }
     if (const KindInfo* kind = KindOfSection(key)) {
       // its contents arrive with that kind's issue: not checked here
       out->kind_sections.push_back({key, key_location, kind});
@@ -304,6 +352,7 @@ Entry ParseOverride(const std::string& text) {
   }
   entry.shape = ShapeOf(value);
   if (entry.shape == Shape::kScalar) entry.text = value.Scalar();
+  entry.node = value;
   return entry;
 }
 
@@ -518,6 +567,392 @@ void CheckStiffnessUnits(const Collected& collected, const StudyParameters& para
   }
 }
 
+// ---- the sweep section
+
+const char* const kSweepParameterFields[] = {"key", "from", "to", "step", "count", "values"};
+constexpr std::size_t kMaxSweepCases = 10000;
+
+std::string ParameterName(std::size_t index) { return fmt::format("sweep.parameters[{}]", index); }
+
+template <std::size_t N>
+std::string UnknownNameMessage(std::string_view section, std::string_view name, const char* const (&names)[N]) {
+  std::string best;
+  std::size_t best_distance = std::string::npos;
+  for (const char* candidate : names) {
+    const std::size_t distance = EditDistance(name, candidate);
+    if (distance <= Tolerance(std::string_view(candidate).size()) && distance < best_distance)
+      best = candidate, best_distance = distance;
+  }
+  if (!best.empty()) return fmt::format("unknown key; did you mean '{}.{}'?", section, best);
+  return fmt::format("unknown key; the keys of '{}' are: {}", section,
+                     Join(std::vector<std::string>(std::begin(names), std::end(names))));
+}
+
+// where a node inside a sweep item is: a --set item has one location for all of it; an empty value points at
+// its key
+Location NodeLocation(const std::string& source, const SweepItem& item, const YAML::Node& node,
+                      const Location& fallback) {
+  if (item.key_location.from_set()) return item.key_location;
+  if (!node.IsDefined() || node.IsNull() || node.Mark().line < 0) return fallback;
+  return At(source, node.Mark());
+}
+
+std::string DescribeNode(const YAML::Node& node) {
+  return DescribeShape(ShapeOf(node), node.IsScalar() ? node.Scalar() : "");
+}
+
+// The keys pass of the sweep section: known names, none twice (a --set overrides the file), and the fields of
+// each parameter.
+void CheckSweepKeys(const std::string& source, const std::vector<SweepItem>& items) {
+  std::map<std::string, const SweepItem*> seen;
+  for (const SweepItem& item : items) {
+    if (std::find_if(std::begin(kSweepKeys), std::end(kSweepKeys),
+                     [&](const char* name) { return item.name == name; }) == std::end(kSweepKeys))
+      Fail(item.key_location, item.Key(), UnknownNameMessage("sweep", item.name, kSweepKeys));
+    if (!item.key_location.from_set()) {
+      const auto [it, inserted] = seen.emplace(item.name, &item);
+      if (!inserted)
+        Fail(item.key_location, item.Key(),
+             fmt::format("set twice (first at {}); keep one", it->second->key_location.LineColumn()));
+    }
+    if (item.name != "parameters" || !item.value.IsSequence()) continue;
+    for (std::size_t i = 0; i < item.value.size(); ++i) {
+      const YAML::Node parameter = item.value[i];
+      if (!parameter.IsMap()) continue;
+      std::map<std::string, Location> fields;
+      for (auto it = parameter.begin(); it != parameter.end(); ++it) {
+        const Location where = NodeLocation(source, item, it->first, item.value_location);
+        if (!it->first.IsScalar()) Fail(where, ParameterName(i), "a key must be a plain name, got a map or list");
+        const std::string field = it->first.Scalar();
+        const std::string key = ParameterName(i) + "." + field;
+        if (std::find_if(std::begin(kSweepParameterFields), std::end(kSweepParameterFields),
+                         [&](const char* name) { return field == name; }) == std::end(kSweepParameterFields))
+          Fail(where, key, UnknownNameMessage(ParameterName(i), field, kSweepParameterFields));
+        const auto [first, inserted] = fields.emplace(field, where);
+        if (!inserted)
+          Fail(where, key,
+               where.from_set() ? std::string("set twice; keep one")
+                                : fmt::format("set twice (first at {}); keep one", first->second.LineColumn()));
+      }
+    }
+  }
+}
+
+// The value of a scalar read as a value of `spec`: types, then units, then (when `check_range`) the range.
+// `key` names it in messages.
+Entry SweepValueEntry(const KeySpec& spec, const std::string& key, const Location& where, const YAML::Node& node,
+                      bool check_range) {
+  Entry entry;
+  entry.key = key;
+  entry.key_location = where;
+  entry.value_location = where;
+  entry.shape = ShapeOf(node);
+  if (entry.shape == Shape::kScalar) entry.text = node.Scalar();
+  entry.spec = &spec;
+  CheckModelType(entry);
+  CheckUnit(entry);
+  if (check_range) CheckRange(entry);
+  return entry;
+}
+
+// a value of a model key in a sweep: a number, never 'derived'
+double SweepModelValue(const KeySpec& spec, const Location& where, const YAML::Node& node) {
+  const Entry entry = SweepValueEntry(spec, spec.key, where, node, /*check_range=*/true);
+  if (!entry.value)
+    Fail(where, spec.key, fmt::format("a sweep value must be a number; got '{}'", Trim(entry.text)));
+  return *entry.value;
+}
+
+std::string WithSiUnit(const KeySpec& spec, double value) {
+  std::string text = FormatNumber(value);
+  if (!spec.SiUnit().empty()) text += " " + std::string(spec.SiUnit());
+  return text;
+}
+
+// One parameter of the grid with where each of its values was written (for the cross-field messages).
+struct ParsedSweepParameter {
+  SweepParameter parameter;
+  const KeySpec* spec = nullptr;
+  std::vector<Location> locations;
+};
+
+struct SweepField {
+  Location key_location;
+  Location value_location;
+  YAML::Node node;
+};
+
+ParsedSweepParameter ParseSweepParameter(const std::string& source, const SweepItem& item, std::size_t index,
+                                         const std::vector<ParsedSweepParameter>& before) {
+  const std::string name = ParameterName(index);
+  const YAML::Node node = item.value[index];
+  const Location where = NodeLocation(source, item, node, item.value_location);
+  if (!node.IsMap())
+    Fail(where, name,
+         fmt::format("expected a map {{key: ..., values: [...]}} or {{key: ..., from: ..., to: ..., count: ...}}; "
+                     "got {}",
+                     DescribeNode(node)));
+  std::map<std::string, SweepField> fields;
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    SweepField field;
+    field.key_location = NodeLocation(source, item, it->first, where);
+    field.value_location = NodeLocation(source, item, it->second, field.key_location);
+    field.node = it->second;
+    fields.emplace(it->first.Scalar(), field);
+  }
+  auto field = [&](const char* field_name) -> const SweepField* {
+    const auto it = fields.find(field_name);
+    return it == fields.end() ? nullptr : &it->second;
+  };
+
+  // the key: a numeric model key, not varied twice
+  const SweepField* key = field("key");
+  if (!key)
+    Fail(where, name,
+         "key is missing: the model key to vary, e.g. {key: rotor.drop_speed, from: 1000 rpm, to: 8000 rpm, "
+         "count: 15}");
+  if (!key->node.IsScalar())
+    Fail(key->value_location, name + ".key",
+         fmt::format("expected a model key, e.g. rotor.drop_speed; got {}", DescribeNode(key->node)));
+  const std::string model_key = key->node.Scalar();
+  const KeySpec* spec = FindKey(model_key);
+  if (!spec) {
+    if (IsStudyKey(model_key) || model_key == "sweep" || model_key.rfind("sweep.", 0) == 0)
+      Fail(key->value_location, name + ".key",
+           fmt::format("'{}' is not a model key: a sweep varies the keys of the model sections (rotor, tdb, "
+                       "contact, materials, thermal, environment, simulation)",
+                       model_key));
+    const std::string suggestion = SuggestKey(model_key);
+    if (FindKey(suggestion))
+      Fail(key->value_location, name + ".key",
+           fmt::format("unknown model key '{}'; did you mean '{}'?", model_key, suggestion));
+    Fail(key->value_location, name + ".key",
+         fmt::format("unknown model key '{}' (`tdb init` writes every key with its meaning)", model_key));
+  }
+  if (spec->kind == ValueKind::kBool || spec->kind == ValueKind::kEnum)
+    Fail(key->value_location, name + ".key",
+         fmt::format("'{}' is not a numeric model key ({}): a sweep varies numbers", model_key,
+                     spec->kind == ValueKind::kBool ? "it is true or false"
+                                                    : "it is one of " + Join(spec->enum_names)));
+  for (std::size_t j = 0; j < before.size(); ++j)
+    if (before[j].parameter.key == model_key)
+      Fail(key->value_location, name + ".key",
+           fmt::format("'{}' is already varied by {}; a key varies once", model_key, ParameterName(j)));
+
+  ParsedSweepParameter parsed;
+  parsed.parameter.key = model_key;
+  parsed.spec = spec;
+  std::vector<double>& values = parsed.parameter.values;
+
+  // a list of values
+  const SweepField* list = field("values");
+  const char* const range_fields[] = {"from", "to", "step", "count"};
+  const SweepField* first_range = nullptr;
+  const char* first_range_name = nullptr;
+  for (const char* range_field : range_fields)
+    if (!first_range && field(range_field)) first_range = field(range_field), first_range_name = range_field;
+  if (list && first_range)
+    Fail(first_range->key_location, name + "." + first_range_name,
+         "give either values or a range (from, to and step or count), not both");
+  if (list) {
+    if (!list->node.IsSequence())
+      Fail(list->value_location, name + ".values",
+           fmt::format("expected a list of values, e.g. values: [1000 rpm, 2000 rpm]; got {}",
+                       DescribeNode(list->node)));
+    if (list->node.size() == 0)
+      Fail(list->value_location, name + ".values", "expected at least one value; got an empty list");
+    if (list->node.size() > kMaxSweepCases)
+      Fail(list->value_location, name + ".values",
+           fmt::format("has {} values; a sweep has at most {} cases", list->node.size(), kMaxSweepCases));
+    for (std::size_t i = 0; i < list->node.size(); ++i) {
+      const YAML::Node element = list->node[i];
+      const Location at = NodeLocation(source, item, element, list->value_location);
+      const double value = SweepModelValue(*spec, at, element);
+      for (std::size_t j = 0; j < values.size(); ++j)
+        if (values[j] == value)
+          Fail(at, name + ".values",
+               at.from_set() ? fmt::format("{} is listed twice; keep one", WithSiUnit(*spec, value))
+                             : fmt::format("{} is listed twice (also at {}); keep one", WithSiUnit(*spec, value),
+                                           parsed.locations[j].LineColumn()));
+      values.push_back(value);
+      parsed.locations.push_back(at);
+    }
+    return parsed;
+  }
+
+  // a range: from, to (both included) and step or count
+  const SweepField* from = field("from");
+  const SweepField* to = field("to");
+  const SweepField* step = field("step");
+  const SweepField* count = field("count");
+  if (!first_range)
+    Fail(where, name, "give the values, values: [...], or a range: from, to and step or count");
+  if (!from) Fail(where, name, "a range needs from, to and one of step or count; from is missing");
+  if (!to) Fail(where, name, "a range needs from, to and one of step or count; to is missing");
+  if (step && count) Fail(count->key_location, name + ".count", "give either step or count, not both");
+  if (!step && !count) Fail(where, name, "a range needs from, to and one of step or count; give step or count");
+  const double low = SweepModelValue(*spec, from->value_location, from->node);
+  const double high = SweepModelValue(*spec, to->value_location, to->node);
+  if (!(low < high))
+    Fail(from->value_location, name + ".from",
+         fmt::format("must be less than to; got from '{}' = {} and to '{}' = {}", Trim(from->node.Scalar()),
+                     WithSiUnit(*spec, low), Trim(to->node.Scalar()), WithSiUnit(*spec, high)));
+  const SweepField* spacing = count ? count : step;
+  std::size_t points = 0;
+  if (count) {
+    const std::string text = count->node.IsScalar() ? count->node.Scalar() : "";
+    const std::optional<double> number = count->node.IsScalar() ? ParseNumber(text) : std::nullopt;
+    if (!number || *number != std::floor(*number) || *number < 2)
+      Fail(count->value_location, name + ".count",
+           fmt::format("must be an integer >= 2 (the number of values from `from` to `to`, both included); got {}",
+                       DescribeNode(count->node)));
+    if (*number > static_cast<double>(kMaxSweepCases))
+      Fail(count->value_location, name + ".count",
+           fmt::format("must be at most {} (a sweep has at most {} cases); got {}", kMaxSweepCases, kMaxSweepCases,
+                       text));
+    points = static_cast<std::size_t>(*number);
+    for (std::size_t i = 0; i + 1 < points; ++i)
+      values.push_back(low + (high - low) * static_cast<double>(i) / static_cast<double>(points - 1));
+    values.push_back(high);
+  } else {
+    const std::string step_key = name + ".step";
+    const Entry entry = SweepValueEntry(*spec, step_key, step->value_location, step->node, /*check_range=*/false);
+    if (entry.unit && entry.unit->offset != 0.0)
+      Fail(step->value_location, step_key,
+           fmt::format("a step is a difference: write it in {} (got '{}')", spec->SiUnit(), Trim(entry.text)));
+    if (!entry.value)
+      Fail(step->value_location, step_key, fmt::format("must be a number; got '{}'", Trim(entry.text)));
+    const double delta = *entry.value;
+    if (!(delta > 0))
+      Fail(step->value_location, step_key,
+           fmt::format("must be > 0, got {} (written as '{}')", WithSiUnit(*spec, delta), Trim(entry.text)));
+    const double steps = (high - low) / delta;
+    const double whole = std::round(steps);
+    if (whole < 1 || std::abs(steps - whole) > 1e-9 * whole)
+      Fail(step->value_location, step_key,
+           fmt::format("'{}' does not divide to - from ({}): (to - from) / step = {}; choose a step that does, or "
+                       "use count",
+                       Trim(entry.text), WithSiUnit(*spec, high - low), FormatNumber(steps)));
+    if (whole + 1 > static_cast<double>(kMaxSweepCases))
+      Fail(step->value_location, step_key,
+           fmt::format("gives {} values; a sweep has at most {} cases", FormatNumber(whole + 1), kMaxSweepCases));
+    points = static_cast<std::size_t>(whole) + 1;
+    for (std::size_t i = 0; i + 1 < points; ++i) values.push_back(low + delta * static_cast<double>(i));
+    values.push_back(high);
+  }
+  if (spec->kind == ValueKind::kInteger)
+    for (const double value : values)
+      if (value != std::floor(value))
+        Fail(spacing->value_location, name + (count ? ".count" : ".step"),
+             fmt::format("gives the value {} for the integer key {}: choose one that gives whole numbers, or list "
+                         "the values",
+                         FormatNumber(value), model_key));
+  for (std::size_t i = 0; i < values.size(); ++i)
+    parsed.locations.push_back(i == 0                   ? from->value_location
+                               : i + 1 == values.size() ? to->value_location
+                                                        : spacing->value_location);
+  return parsed;
+}
+
+// the scalar settings of the sweep section: not model keys, but read the same way
+KeySpec SweepSettingSpec(const char* key, ValueKind kind, double low, bool low_open) {
+  KeySpec spec;
+  spec.key = key;
+  spec.kind = kind;
+  spec.dimension = Dimension::kAngularSpeed;
+  spec.range = Range{low, low_open, std::numeric_limits<double>::infinity(), true, {}};
+  return spec;
+}
+
+// The sweep section after the model sections' ranges: the parameters and settings, then every case's
+// cross-field rules (each case is a study of its own).
+SweepDefinition ParseSweep(const std::string& source, const Collected& collected, const Location& kind_location,
+                           const StudyParameters& base) {
+  auto decisive = [&](const char* name) -> const SweepItem* {
+    const SweepItem* found = nullptr;
+    for (const SweepItem& item : collected.sweep_items)
+      if (item.name == name) found = &item;
+    return found;
+  };
+  const SweepItem* parameters = decisive("parameters");
+  if (!parameters) {
+    if (collected.sweep_section)
+      Fail(*collected.sweep_section, "sweep.parameters",
+           "is missing: a sweep varies one or two model keys, e.g. parameters: [{key: rotor.drop_speed, from: 1000 "
+           "rpm, to: 8000 rpm, count: 15}]");
+    Fail(kind_location, "study.kind",
+         "a sweep needs a sweep section: the keys it varies, e.g. sweep: {parameters: [{key: rotor.drop_speed, "
+         "from: 1000 rpm, to: 8000 rpm, count: 15}]}");
+  }
+  const YAML::Node& list = parameters->value;
+  if (!list.IsSequence())
+    Fail(parameters->value_location, "sweep.parameters",
+         fmt::format("expected a list of one or two parameters, e.g. [{{key: rotor.drop_speed, values: [1000 rpm, "
+                     "2000 rpm]}}]; got {}",
+                     DescribeNode(list)));
+  if (list.size() == 0)
+    Fail(parameters->value_location, "sweep.parameters", "expected one or two parameters; got an empty list");
+  if (list.size() > 2)
+    Fail(NodeLocation(source, *parameters, list[2], parameters->value_location), ParameterName(2),
+         fmt::format("at most two keys vary in a sweep (the grid is their product); got {}", list.size()));
+  std::vector<ParsedSweepParameter> parsed;
+  for (std::size_t i = 0; i < list.size(); ++i) parsed.push_back(ParseSweepParameter(source, *parameters, i, parsed));
+  if (parsed.size() == 2 &&
+      parsed[0].parameter.values.size() * parsed[1].parameter.values.size() > kMaxSweepCases)
+    Fail(NodeLocation(source, *parameters, list[1], parameters->value_location), ParameterName(1),
+         fmt::format("the grid has {} x {} = {} cases; a sweep has at most {}", parsed[0].parameter.values.size(),
+                     parsed[1].parameter.values.size(),
+                     parsed[0].parameter.values.size() * parsed[1].parameter.values.size(), kMaxSweepCases));
+
+  SweepDefinition sweep;
+  for (const ParsedSweepParameter& p : parsed) sweep.parameters.push_back(p.parameter);
+  if (const SweepItem* item = decisive("limit_speed_tolerance")) {
+    static const KeySpec spec = SweepSettingSpec("sweep.limit_speed_tolerance", ValueKind::kNumber, 0, true);
+    sweep.limit_speed_tolerance = *SweepValueEntry(spec, spec.key, item->value_location, item->value, true).value;
+  }
+  std::optional<double> spectrum;
+  if (const SweepItem* item = decisive("spectrum_max_frequency")) {
+    static const KeySpec spec =
+        SweepSettingSpec("sweep.spectrum_max_frequency", ValueKind::kDerivedNumber, 0, false);
+    spectrum = SweepValueEntry(spec, spec.key, item->value_location, item->value, true).value;
+  }
+  // default: 1.5 x the largest drop speed of the grid
+  double fastest = base.model.rotor.drop_speed;
+  for (const SweepParameter& p : sweep.parameters)
+    if (p.key == "rotor.drop_speed") fastest = *std::max_element(p.values.begin(), p.values.end());
+  sweep.spectrum_max_frequency = spectrum ? *spectrum : 1.5 * fastest;
+
+  // every case is a valid study: its cross-field rules, pointed at the value that makes the case
+  const std::size_t outer = parsed[0].parameter.values.size();
+  const std::size_t inner = parsed.size() > 1 ? parsed[1].parameter.values.size() : 1;
+  for (std::size_t i = 0; i < outer; ++i) {
+    for (std::size_t j = 0; j < inner; ++j) {
+      StudyParameters parameters_of_case = base;
+      std::vector<std::string> overrides;
+      const std::size_t value_index[2] = {i, j};
+      for (std::size_t k = 0; k < parsed.size(); ++k) {
+        const double value = parsed[k].parameter.values[value_index[k]];
+        parsed[k].spec->set(parameters_of_case, value);
+        overrides.push_back(fmt::format("{} = {}", parsed[k].parameter.key, WithSiUnit(*parsed[k].spec, value)));
+      }
+      std::optional<ParameterProblem> problem = FindProblem(parameters_of_case.model);
+      if (!problem) problem = FindProblem(parameters_of_case.options);
+      if (!problem) continue;
+      std::size_t culprit = 0;
+      for (std::size_t k = 0; k < parsed.size(); ++k)
+        if (parsed[k].parameter.key == problem->key ||
+            problem->message.find(parsed[k].parameter.key) != std::string::npos) {
+          culprit = k;
+          break;
+        }
+      Fail(parsed[culprit].locations[value_index[culprit]], problem->key,
+           fmt::format("{} (in sweep case {} of {}: {})", problem->message, i * inner + j, outer * inner,
+                       Join(overrides)));
+    }
+  }
+  return sweep;
+}
+
 Study Validate(const YAML::Node& root, const std::string& source, const std::string& default_name,
                const std::vector<std::string>& overrides) {
   // syntax of the overrides (the file's syntax was checked when it was parsed)
@@ -541,23 +976,44 @@ Study Validate(const YAML::Node& root, const std::string& source, const std::str
            fmt::format("set twice (first at {}); keep one", it->second->key_location.LineColumn()));
   }
   for (Entry& entry : override_entries) {
+    if (entry.key == "sweep") {
+      std::vector<std::string> keys(std::begin(kSweepKeys), std::end(kSweepKeys));
+      Fail(entry.key_location, entry.key,
+           fmt::format("is a section, not a key; set one of its keys: {}", Join(keys)));
+    }
+    if (entry.key.rfind("sweep.", 0) == 0) {
+      SweepItem item{entry.key.substr(std::string("sweep.").size()), entry.key_location, entry.value_location,
+                     entry.node};
+      if (!collected.sweep_section) collected.sweep_section = entry.key_location;
+      collected.sweep_items.push_back(std::move(item));
+      continue;
+    }
     CheckOverrideKey(entry);
     collected.entries.push_back(std::move(entry));
   }
+  CheckSweepKeys(source, collected.sweep_items);
   for (Entry& entry : collected.entries) entry.spec = FindKey(entry.key);
 
   // types: the kind first, as it decides what the rest of the file means
   for (const Entry& entry : collected.entries)
     if (entry.key == "study.kind") CheckStudyType(entry);
   Study study;
+  Location kind_location;
+  kind_location.source = source;
   if (const Entry* kind_entry = Decisive(collected, "study.kind")) {
     const KindInfo* kind = FindKind(kind_entry->text);
-    if (kind->kind != StudyKind::kSimulate)
+    if (kind->arrives_with[0] != '\0')
       Fail(kind_entry->value_location, "study.kind",
            fmt::format("'{}' is not available in this version of tdb (it arrives with {})", kind->name,
                        kind->arrives_with));
     study.kind = kind->kind;
+    kind_location = kind_entry->value_location;
   }
+  if (study.kind != StudyKind::kSweep && collected.sweep_section)
+    Fail(*collected.sweep_section, "sweep",
+         fmt::format("the sweep section is for study.kind 'sweep', and this study is of kind '{}' (set "
+                     "study.kind: sweep, or remove the section)",
+                     StudyKindName(study.kind)));
   for (const KindSection& section : collected.kind_sections)
     Fail(section.location, section.key,
          fmt::format("the {0} section is for study.kind '{0}', which is not available in this version of tdb (it "
@@ -611,10 +1067,20 @@ Study Validate(const YAML::Node& root, const std::string& source, const std::str
   CheckStiffnessUnits(collected, study.parameters);
   if (auto problem = FindProblem(study.parameters.model)) FailProblem(collected, source, *problem);
   if (auto problem = FindProblem(study.parameters.options)) FailProblem(collected, source, *problem);
+
+  // the sweep section (its values are values of model keys; each case is checked as a study of its own)
+  if (study.kind == StudyKind::kSweep) study.sweep = ParseSweep(source, collected, kind_location, study.parameters);
   return study;
 }
 
 }  // namespace
+
+std::size_t SweepDefinition::CaseCount() const {
+  if (parameters.empty()) return 0;
+  std::size_t count = 1;
+  for (const SweepParameter& parameter : parameters) count *= parameter.values.size();
+  return count;
+}
 
 const char* StudyKindName(StudyKind kind) {
   for (const KindInfo& info : kKinds)
@@ -639,6 +1105,7 @@ std::string SuggestKey(std::string_view unknown_key) {
   for (const std::string& group : Groups()) candidates.push_back(group);
   for (const KindInfo& info : kKinds)
     if (info.kind != StudyKind::kSimulate) candidates.push_back(info.name);
+  for (const char* key : kSweepKeys) candidates.push_back(std::string("sweep.") + key);
 
   const std::string_view last = LastComponent(unknown_key);
   const std::string_view parent = Parent(unknown_key);

@@ -7,6 +7,7 @@
 #ifndef TDB_CLI_STUDY_LOADER_H_
 #define TDB_CLI_STUDY_LOADER_H_
 
+#include <cstddef>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -23,12 +24,32 @@ std::optional<StudyKind> ParseStudyKind(std::string_view name);
 // The issue a kind arrives with ("the sweep issue"), or "" when this version runs it.
 const char* StudyKindArrivesWith(StudyKind kind);
 
+// One model key a sweep varies, with its values in SI (a range is expanded to its values).
+struct SweepParameter {
+  std::string key;             // a numeric model key, e.g. "rotor.drop_speed"
+  std::vector<double> values;  // [SI unit of the key] in grid order, no value twice
+};
+
+// The sweep section of a study of kind sweep; the model sections of the study are the base case.
+struct SweepDefinition {
+  // one or two keys; the grid is their product, the first varying slowest
+  std::vector<SweepParameter> parameters;
+  // [rad/s] > 0; bisection tolerance of the limit speed; 25 r/min resolves the paper's ~4000 r/min to < 1 %
+  double limit_speed_tolerance = 25.0 * kRpm;
+  // [rad/s] >= 0; waterfall lines kept, |whirl speed| <= this; the loader resolves the default: 1.5 x the
+  // largest drop speed of the grid (the paper's Figure 7 shows whirl up to about the spin speed)
+  double spectrum_max_frequency = 0.0;
+
+  std::size_t CaseCount() const;  // the product of the parameters' value counts
+};
+
 // A validated study: what the rest of the program receives.
 struct Study {
   std::string name;         // study.name; default: the file's stem
   StudyKind kind = StudyKind::kSimulate;
   std::string description;  // study.description
-  StudyParameters parameters;
+  StudyParameters parameters;  // for a sweep: the base case
+  SweepDefinition sweep;       // kind sweep only (empty otherwise)
 };
 
 // Bad input (study file, --set, command line): the message is complete and located; exit status 2.

@@ -119,9 +119,10 @@ TEST(StudyLoaderErrors, KeySetTwice) {
 }
 
 TEST(StudyLoaderErrors, OtherKindsAreNotAvailable) {
+  // sweep is available: its section is checked (tests/cli/sweep_test.cc has the rest)
   EXPECT_EQ(ErrorOf("study:\n  kind: sweep\nsweep:\n  cases: 3\n"),
-            "s.yaml:2:9: study.kind: 'sweep' is not available in this version of tdb (it arrives with the sweep "
-            "issue)");
+            "s.yaml:4:3: sweep.cases: unknown key; the keys of 'sweep' are: parameters, limit_speed_tolerance, "
+            "spectrum_max_frequency");
   EXPECT_EQ(ErrorOf("study: {kind: optimize}\n"),
             "s.yaml:1:15: study.kind: 'optimize' is not available in this version of tdb (it arrives with the "
             "optimization issue)");
@@ -248,8 +249,8 @@ TEST(StudyLoaderErrors, BadSetKey) {
             "radial_damping, axial_stiffness, axial_damping, count, diameter, contact_angle, static_load_rating, "
             "hertz_constant");
   EXPECT_EQ(ErrorOf("", {"sweep.cases=3"}),
-            "--set sweep.cases=3: sweep.cases: the sweep section is not available in this version of tdb (it "
-            "arrives with the sweep issue)");
+            "--set sweep.cases=3: sweep.cases: unknown key; the keys of 'sweep' are: parameters, "
+            "limit_speed_tolerance, spectrum_max_frequency");
 }
 
 TEST(StudyLoaderErrors, BadSetValue) {
@@ -262,8 +263,8 @@ TEST(StudyLoaderErrors, BadSetValue) {
   EXPECT_EQ(ErrorOf("", {"rotor.mass=[1"}),
             "--set rotor.mass=[1: rotor.mass: cannot read the value: end of sequence flow not found");
   EXPECT_EQ(ErrorOf("", {"study.kind=sweep"}),
-            "--set study.kind=sweep: study.kind: 'sweep' is not available in this version of tdb (it arrives with "
-            "the sweep issue)");
+            "--set study.kind=sweep: study.kind: a sweep needs a sweep section: the keys it varies, e.g. sweep: "
+            "{parameters: [{key: rotor.drop_speed, from: 1000 rpm, to: 8000 rpm, count: 15}]}");
   // the override wins over the file, and the cross-field rule points at it
   EXPECT_EQ(ErrorOf("tdb: {bore_diameter: 190 mm}\n", {"tdb.end_face_outer_diameter=0.15"}),
             "--set tdb.end_face_outer_diameter=0.15: tdb.end_face_outer_diameter: must be larger than "

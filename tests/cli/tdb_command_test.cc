@@ -165,8 +165,9 @@ TEST_F(TdbCommand, BadStudiesAreLocated) {
        "s.yaml:2:21: tdb.radial_clearance: must be > 0 and below the bore radius (0.095 m), got 0.1 m"},
       {"malformed YAML", "rotor:\n  mass: [1, 2\n", {},
        "s.yaml:3:1: YAML syntax error: end of sequence flow not found"},
-      {"other kind", "study:\n  kind: sweep\n", {},
-       "s.yaml:2:9: study.kind: 'sweep' is not available in this version of tdb (it arrives with the sweep issue)"},
+      {"sweep without its section", "study:\n  kind: sweep\n", {},
+       "s.yaml:2:9: study.kind: a sweep needs a sweep section: the keys it varies, e.g. sweep: {parameters: [{key: "
+       "rotor.drop_speed, from: 1000 rpm, to: 8000 rpm, count: 15}]}"},
       {"bad --set key", "", {"tdb.radial_clearence=0.3 mm"},
        "--set tdb.radial_clearence=0.3 mm: tdb.radial_clearence: unknown key; did you mean "
        "'tdb.radial_clearance'?"},
@@ -260,17 +261,19 @@ TEST_F(TdbCommand, InitWritesAStudyThatPassesCheck) {
   EXPECT_EQ(Tdb({"init", "mine.yaml"}).status, 0);
   EXPECT_THAT(Tdb({"check", "mine.yaml"}).out, HasSubstr("name: \"mine\""));
 
-  o = Tdb({"init", "other.yaml", "--kind", "sweep"});
+  o = Tdb({"init", "other.yaml", "--kind", "optimize"});
   EXPECT_EQ(o.status, 2);
-  EXPECT_EQ(o.err, "tdb init: --kind sweep is not available in this version of tdb (it arrives with the sweep issue)\n");
+  EXPECT_EQ(o.err,
+            "tdb init: --kind optimize is not available in this version of tdb (it arrives with the optimization "
+            "issue)\n");
   EXPECT_FALSE(fs::exists(dir_ / "other.yaml"));
 }
 
-TEST_F(TdbCommand, ReportIsNotInThisVersion) {
+TEST_F(TdbCommand, ReportNeedsARunFolder) {
   fs::create_directory(dir_ / "run1");
   Outcome o = Tdb({"report", "run1"});
-  EXPECT_EQ(o.status, 1);
-  EXPECT_THAT(o.err, HasSubstr("the design-review report is not in this version of tdb yet"));
+  EXPECT_EQ(o.status, 2);
+  EXPECT_EQ(o.err, "run1/study.yaml: cannot open: no run in this folder\n");
   o = Tdb({"report", "missing"});
   EXPECT_EQ(o.status, 2);
   EXPECT_EQ(o.err, "tdb report: missing: cannot open: No such file or directory\n");
@@ -283,16 +286,19 @@ TEST_F(TdbCommand, RunWritesTheThreeFiles) {
   const Outcome o = Tdb({"run", "short.yaml", "-o", "out", "--quiet"});
   ASSERT_EQ(o.status, 0) << o.err;
   EXPECT_EQ(o.out, "");  // --quiet
-  EXPECT_EQ(o.err,
-            "tdb: report.html not written: the design-review report is not in this version yet (use --no-report "
-            "to silence)\n");
+  EXPECT_EQ(o.err, "");
 
-  // exactly the three files: no temporary file left behind
+  // exactly the three files and the report: no temporary file left behind
   std::vector<std::string> files;
   for (const fs::directory_entry& entry : fs::directory_iterator(dir_ / "out"))
     files.push_back(entry.path().filename().string());
   std::sort(files.begin(), files.end());
-  EXPECT_EQ(files, (std::vector<std::string>{"study.yaml", "summary.json", "timeseries.csv"}));
+  EXPECT_EQ(files, (std::vector<std::string>{"report.html", "study.yaml", "summary.json", "timeseries.csv"}));
+  // `tdb report` rebuilds it
+  fs::remove(dir_ / "out" / "report.html");
+  const Outcome again = Tdb({"report", "out"});
+  EXPECT_EQ(again.status, 0) << again.err;
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "report.html"));
 
   // study.yaml is the effective study, and running it repeats the run
   EXPECT_EQ(Read(dir_ / "out" / "study.yaml"), Tdb({"check", "short.yaml"}).out);

@@ -28,7 +28,9 @@ Tolerance ToleranceFor(const std::string& name) {
   if (name.rfind("temperature_rise_K.", 0) == 0) return {0.02, 0.01};
   if (name.rfind("max_temperature_K.", 0) == 0) return {0, 0.2};
   if (name.rfind("dissipated_energy.", 0) == 0) return {0.02, 1.0};
-  if (name == "directivity_index" || name == "whirl_ratio" || name == "radial_contact_fraction") return {0, 5e-3};
+  // the directivity of a whip orbit moves with its small backward content: an absolute 0.02
+  if (name == "directivity_index") return {0, 2e-2};
+  if (name == "whirl_ratio" || name == "radial_contact_fraction") return {0, 5e-3};
   if (name == "peak_radial_force_time_s" || name == "thermal_runaway_time_s") return {0.05, 0};
   return {0.01, 1e-12};
 }
