@@ -46,6 +46,8 @@ Json MetricsJson(const DropMetrics& m) {
   TDB_METRIC(peak_radial_contact_stress_Pa);
   TDB_METRIC(peak_axial_contact_pressure_Pa);
   TDB_METRIC(peak_contact_stress_Pa);
+  TDB_METRIC(ks_radial_force_N);
+  TDB_METRIC(ks_axial_force_N);
   // INTERFACE.md names the object dissipated_energy_J (the suffix is the unit of its entries)
   Json dissipated = Json::object();
   for (const auto& [mechanism, joules] : m.dissipated_energy.Named()) dissipated[mechanism] = Number(joules);
