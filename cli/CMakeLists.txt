@@ -17,10 +17,14 @@ configure_file(embedded_study.cc.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_study.c
 add_library(tdb_cli STATIC
   atomic_file.cc
   bench.cc
+  calibrate_run.cc
   effective_study.cc
   gnuplot.cc
+  measured_data.cc
   progress_bar.cc
   report.cc
+  optimize_run.cc
+  optimize_study.cc
   results_writer.cc
   study_loader.cc
   study_schema.cc
@@ -30,7 +34,7 @@ add_library(tdb_cli STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_study.cc)
 target_include_directories(tdb_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tdb_cli
-  PUBLIC tdb_core fmt::fmt nlohmann_json::nlohmann_json Threads::Threads
+  PUBLIC tdb_core tdb_optim tdb_calibration fmt::fmt nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE yaml-cpp OpenSSL::Crypto)
 # on this one file only, so that a new git revision recompiles one file
 set_source_files_properties(version.cc PROPERTIES COMPILE_DEFINITIONS
@@ -40,3 +44,8 @@ tdb_warnings(tdb_cli)
 add_executable(tdb main.cc)
 target_link_libraries(tdb PRIVATE tdb_cli CLI11::CLI11)
 tdb_warnings(tdb)
+
+# writes the synthetic example recordings of studies/data/ (their header comments give the command)
+add_executable(tdb_make_calibration_data make_calibration_data.cc)
+target_link_libraries(tdb_make_calibration_data PRIVATE tdb_cli)
+tdb_warnings(tdb_make_calibration_data)

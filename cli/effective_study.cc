@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "cli/calibrate_run.h"
 #include "cli/units.h"
 
 namespace tdb::cli {
@@ -187,6 +188,11 @@ std::string WriteStudy(const Study& study, Mode mode) {
     AddLine(&out, left, KeyComment(spec, values, mode));
   }
   if (study.kind == StudyKind::kSweep) WriteSweepSection(study, mode, &out);
+  if (study.kind == StudyKind::kOptimize)
+    out += OptimizeSectionYaml(mode == Mode::kTemplate ? ExampleOptimizeDefinition() : study.optimize,
+                               mode == Mode::kTemplate);
+  if (study.kind == StudyKind::kCalibrate)
+    out += CalibrateSectionYaml(mode == Mode::kTemplate ? nullptr : study.calibrate.get());
   return out;
 }
 

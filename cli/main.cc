@@ -17,6 +17,8 @@
 
 #include "cli/atomic_file.h"
 #include "cli/bench.h"
+#include "cli/calibrate_run.h"
+#include "cli/optimize_run.h"
 #include "cli/effective_study.h"
 #include "cli/progress_bar.h"
 #include "cli/results_writer.h"
@@ -118,6 +120,19 @@ int Run(const RunArguments& arguments) {
   // on a terminal, once the run has taken a second
   ProgressBar progress(stderr, !arguments.quiet && ::isatty(STDERR_FILENO) == 1);
   if (study.kind == StudyKind::kSweep) return RunSweepStudy(arguments, study, folder, &progress);
+  if (study.kind == StudyKind::kCalibrate) return RunCalibrateStudy(study, folder, arguments.quiet);
+  if (study.kind == StudyKind::kOptimize) {
+    SayOnInterrupt("\ntdb: interrupted; the evaluations are kept in " + folder.string() +
+                   "/evaluations.csv: run the same command again to replay them and continue\n");
+    OptimizeRunOptions options;
+    options.threads = arguments.threads > 1 ? arguments.threads : 0;
+    options.quiet = arguments.quiet;
+    const OptimizeRunOutcome outcome = RunOptimize(study, folder, options);
+    if (!arguments.quiet)
+      std::cout << outcome.brief << "results: " << folder.string()
+                << "/ (study.yaml, evaluations.csv, summary.json, best.yaml)\n";
+    return outcome.exit_code;
+  }
 
   // simulate (the loader rejects the kinds this version does not run)
   progress.Start("drop", "drop", 1);

@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "cli/calibrate_run.h"
 #include "cli/embedded_study.h"
 #include "cli/units.h"
 
@@ -32,8 +33,8 @@ struct KindInfo {
 const KindInfo kKinds[] = {
     {StudyKind::kSimulate, "simulate", ""},
     {StudyKind::kSweep, "sweep", ""},
-    {StudyKind::kOptimize, "optimize", "the optimization issue"},
-    {StudyKind::kCalibrate, "calibrate", "the calibration issue"},
+    {StudyKind::kOptimize, "optimize", ""},
+    {StudyKind::kCalibrate, "calibrate", ""},
 };
 
 // the top-level sections in the order a study lists them (for messages)
@@ -249,6 +250,10 @@ struct Collected {
   std::vector<KindSection> kind_sections;
   std::vector<SweepItem> sweep_items;      // file items in document order, then --set items
   std::optional<Location> sweep_section;  // where the sweep section starts
+  YAML::Node optimize_node;                  // the optimize section (cli/optimize_study.cc parses it)
+  std::optional<Location> optimize_section;  // where it starts
+  YAML::Node calibrate_node;                  // the calibrate section (cli/calibrate_run.cc parses it)
+  std::optional<Location> calibrate_section;  // where it starts
 };
 
 const char* const kSweepKeys[] = {"parameters", "limit_speed_tolerance", "spectrum_max_frequency"};
@@ -292,6 +297,18 @@ void Flatten(const YAML::Node& map, const std::string& prefix, const std::string
     const std::string key = prefix.empty() ? name : prefix + "." + name;
     if (key == "sweep" || key.rfind("sweep.", 0) == 0) {
       CollectSweep(key, key_location, it->second, source, out);
+      continue;
+    }
+    if (key == "optimize" || key.rfind("optimize.", 0) == 0) {
+      if (key != "optimize") Fail(key_location, key, "write the optimize section nested (optimize: {...})");
+      out->optimize_section = key_location;
+      out->optimize_node = it->second;
+      continue;
+    }
+    if (key == "calibrate" || key.rfind("calibrate.", 0) == 0) {
+      if (key != "calibrate") Fail(key_location, key, "write the calibrate section nested (calibrate: {...})");
+      out->calibrate_section = key_location;
+      out->calibrate_node = it->second;
       continue;
     }
     if (const KindInfo* kind = KindOfSection(key)) {
@@ -357,6 +374,10 @@ Entry ParseOverride(const std::string& text) {
 }
 
 void CheckOverrideKey(const Entry& entry) {
+  if (entry.key == "calibrate" || entry.key.rfind("calibrate.", 0) == 0)
+    Fail(entry.key_location, entry.key, "the calibrate section cannot be set with --set: edit the study file");
+  if (entry.key == "optimize" || entry.key.rfind("optimize.", 0) == 0)
+    Fail(entry.key_location, entry.key, "the optimize section cannot be set with --set: edit the study file");
   if (const KindInfo* kind = KindOfSection(entry.key))
     Fail(entry.key_location, entry.key,
          fmt::format("the {} section is not available in this version of tdb (it arrives with {})", kind->name,
@@ -1014,6 +1035,19 @@ Study Validate(const YAML::Node& root, const std::string& source, const std::str
          fmt::format("the sweep section is for study.kind 'sweep', and this study is of kind '{}' (set "
                      "study.kind: sweep, or remove the section)",
                      StudyKindName(study.kind)));
+  if (study.kind != StudyKind::kOptimize && collected.optimize_section)
+    Fail(*collected.optimize_section, "optimize",
+         fmt::format("the optimize section is for study.kind 'optimize', and this study is of kind '{}'",
+                     StudyKindName(study.kind)));
+  if (study.kind == StudyKind::kOptimize && !collected.optimize_section)
+    Fail(kind_location, "optimize", "a study of kind optimize needs an optimize section (`tdb init --kind optimize`)");
+  if (study.kind != StudyKind::kCalibrate && collected.calibrate_section)
+    Fail(*collected.calibrate_section, "calibrate",
+         fmt::format("the calibrate section is for study.kind 'calibrate', and this study is of kind '{}'",
+                     StudyKindName(study.kind)));
+  if (study.kind == StudyKind::kCalibrate && !collected.calibrate_section)
+    Fail(kind_location, "calibrate",
+         "a study of kind calibrate needs a calibrate section (`tdb init --kind calibrate`)");
   for (const KindSection& section : collected.kind_sections)
     Fail(section.location, section.key,
          fmt::format("the {0} section is for study.kind '{0}', which is not available in this version of tdb (it "
@@ -1070,6 +1104,12 @@ Study Validate(const YAML::Node& root, const std::string& source, const std::str
 
   // the sweep section (its values are values of model keys; each case is checked as a study of its own)
   if (study.kind == StudyKind::kSweep) study.sweep = ParseSweep(source, collected, kind_location, study.parameters);
+  if (study.kind == StudyKind::kOptimize)
+    study.optimize = ParseOptimizeSection(collected.optimize_node, source, collected.optimize_section->line,
+                                          collected.optimize_section->column, study.parameters);
+  if (study.kind == StudyKind::kCalibrate)
+    study.calibrate = ParseCalibrateSection(collected.calibrate_node, source, collected.calibrate_section->line,
+                                            collected.calibrate_section->column, study.parameters);
   return study;
 }
 

@@ -8,15 +8,19 @@
 #define TDB_CLI_STUDY_LOADER_H_
 
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "cli/optimize_study.h"
 #include "cli/study_schema.h"
 
 namespace tdb::cli {
+
+struct CalibrateDefinition;  // cli/calibrate_run.h
 
 enum class StudyKind { kSimulate, kSweep, kOptimize, kCalibrate };
 const char* StudyKindName(StudyKind kind);  // "simulate", "sweep", "optimize", "calibrate"
@@ -50,6 +54,9 @@ struct Study {
   std::string description;  // study.description
   StudyParameters parameters;  // for a sweep: the base case
   SweepDefinition sweep;       // kind sweep only (empty otherwise)
+  OptimizeDefinition optimize;  // kind optimize only (cli/optimize_study.h)
+  // kind calibrate only (cli/calibrate_run.h): the section in SI with the measured data loaded
+  std::shared_ptr<const CalibrateDefinition> calibrate;
 };
 
 // Bad input (study file, --set, command line): the message is complete and located; exit status 2.

@@ -123,12 +123,19 @@ TEST(StudyLoaderErrors, OtherKindsAreNotAvailable) {
   EXPECT_EQ(ErrorOf("study:\n  kind: sweep\nsweep:\n  cases: 3\n"),
             "s.yaml:4:3: sweep.cases: unknown key; the keys of 'sweep' are: parameters, limit_speed_tolerance, "
             "spectrum_max_frequency");
+  // optimize is available: it needs its section (tests/cli/optimize_cli_test.cc has the rest)
   EXPECT_EQ(ErrorOf("study: {kind: optimize}\n"),
-            "s.yaml:1:15: study.kind: 'optimize' is not available in this version of tdb (it arrives with the "
-            "optimization issue)");
+            "s.yaml:1:15: optimize: a study of kind optimize needs an optimize section (`tdb init --kind optimize`)");
+  EXPECT_EQ(ErrorOf("optimize: {}\n"),
+            "s.yaml:1:1: optimize: the optimize section is for study.kind 'optimize', and this study is of kind "
+            "'simulate'");
+  // calibrate is available: it needs its section (tests/cli/calibrate_cli_test.cc has the rest)
+  EXPECT_EQ(ErrorOf("study: {kind: calibrate}\n"),
+            "s.yaml:1:15: calibrate: a study of kind calibrate needs a calibrate section (`tdb init --kind "
+            "calibrate`)");
   EXPECT_EQ(ErrorOf("calibrate:\n  data: x.csv\n"),
-            "s.yaml:1:1: calibrate: the calibrate section is for study.kind 'calibrate', which is not available in "
-            "this version of tdb (it arrives with the calibration issue)");
+            "s.yaml:1:1: calibrate: the calibrate section is for study.kind 'calibrate', and this study is of kind "
+            "'simulate'");
   EXPECT_EQ(ErrorOf("study: {kind: simulat}\n"),
             "s.yaml:1:15: study.kind: must be one of simulate, sweep, optimize, calibrate; got 'simulat'");
 }

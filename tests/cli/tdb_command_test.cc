@@ -261,12 +261,11 @@ TEST_F(TdbCommand, InitWritesAStudyThatPassesCheck) {
   EXPECT_EQ(Tdb({"init", "mine.yaml"}).status, 0);
   EXPECT_THAT(Tdb({"check", "mine.yaml"}).out, HasSubstr("name: \"mine\""));
 
-  o = Tdb({"init", "other.yaml", "--kind", "optimize"});
-  EXPECT_EQ(o.status, 2);
-  EXPECT_EQ(o.err,
-            "tdb init: --kind optimize is not available in this version of tdb (it arrives with the optimization "
-            "issue)\n");
-  EXPECT_FALSE(fs::exists(dir_ / "other.yaml"));
+  EXPECT_EQ(Tdb({"init", "other.yaml", "--kind", "optimize"}).status, 0);
+  o = Tdb({"check", "other.yaml"});
+  EXPECT_EQ(o.status, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("kind: optimize"));
+  EXPECT_THAT(o.out, HasSubstr("design_variables:"));
 }
 
 TEST_F(TdbCommand, ReportNeedsARunFolder) {

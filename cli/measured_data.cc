@@ -1,0 +1,180 @@
+#include "cli/measured_data.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cctype>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "cli/study_loader.h"
+#include "cli/study_schema.h"
+
+namespace tdb::cli {
+namespace {
+
+std::string Trim(std::string_view text) {
+  auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+  while (!text.empty() && is_space(text.front())) text.remove_prefix(1);
+  while (!text.empty() && is_space(text.back())) text.remove_suffix(1);
+  return std::string(text);
+}
+
+struct Cell {
+  std::string text;
+  int column = 1;  // 1-based character column where the cell starts
+};
+
+std::vector<Cell> SplitCells(const std::string& line) {
+  std::vector<Cell> cells;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    const std::size_t end = comma == std::string::npos ? line.size() : comma;
+    std::size_t first = start;
+    while (first < end && (line[first] == ' ' || line[first] == '\t')) ++first;
+    cells.push_back({Trim(std::string_view(line).substr(start, end - start)), static_cast<int>(first) + 1});
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return cells;
+}
+
+[[noreturn]] void Fail(const std::string& path, int line, int column, const std::string& message) {
+  throw InputError(fmt::format("{}:{}:{}: {}", path, line, column, message));
+}
+
+std::string Names(const std::vector<std::string>& names) {
+  std::string joined;
+  for (const std::string& name : names) joined += (joined.empty() ? "" : ", ") + name;
+  return joined;
+}
+
+}  // namespace
+
+CsvTable ReadCsvTable(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) throw InputError(path + ": cannot open: Is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open: " + std::strerror(errno));
+  CsvTable table;
+  table.path = path;
+  std::string line;
+  int number = 0;
+  bool have_header = false;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::string trimmed = Trim(line);
+    if (!have_header) {
+      if (trimmed.empty() || trimmed[0] == '#') continue;  // provenance comments at the top
+      const std::vector<Cell> cells = SplitCells(line);
+      for (const Cell& cell : cells) {
+        if (cell.text.empty()) Fail(path, number, cell.column, "header: empty column name");
+        for (std::size_t i = 0; i < table.names.size(); ++i)
+          if (table.names[i] == cell.text)
+            Fail(path, number, cell.column,
+                 fmt::format("header: column '{}' appears twice (first at column {})", cell.text,
+                             table.header_columns[i]));
+        table.names.push_back(cell.text);
+        table.header_columns.push_back(cell.column);
+      }
+      table.header_line = number;
+      table.first_data_line = number + 1;
+      table.columns.assign(table.names.size(), {});
+      have_header = true;
+      continue;
+    }
+    if (trimmed.empty()) continue;  // a blank line (e.g. at the end)
+    if (trimmed[0] == '#')
+      Fail(path, number, 1, "comment lines are allowed only at the top of the file, before the header");
+    const std::vector<Cell> cells = SplitCells(line);
+    const std::size_t row = table.columns.empty() ? 0 : table.columns[0].size();
+    if (cells.size() != table.names.size())
+      Fail(path, number, cells.size() < table.names.size() ? static_cast<int>(line.size()) + 1
+                                                           : cells[table.names.size()].column,
+           fmt::format("row {}: expected {} cells ({}), got {}", row + 1, table.names.size(), Names(table.names),
+                       cells.size()));
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      const std::string& text = cells[c].text;
+      const std::string lower = [&] {
+        std::string l = text;
+        for (char& ch : l) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+        return l;
+      }();
+      if (lower == "nan" || lower == "+nan" || lower == "-nan")
+        Fail(path, number, cells[c].column,
+             fmt::format("row {}, column '{}': NaN: every sample must be a finite number (drop the row instead)",
+                         row + 1, table.names[c]));
+      const std::optional<double> value = ParseNumber(text);
+      if (!value || !std::isfinite(*value))
+        Fail(path, number, cells[c].column,
+             fmt::format("row {}, column '{}': expected a number, got '{}'", row + 1, table.names[c], text));
+      table.columns[c].push_back(*value);
+    }
+    table.row_lines.push_back(number);
+  }
+  if (in.bad()) throw InputError(path + ": cannot read: " + std::strerror(errno));
+  if (!have_header) Fail(path, std::max(number, 1), 1, "no header: expected a line of column names");
+  if (table.columns.empty() || table.columns[0].empty())
+    Fail(path, table.header_line, 1, "no data rows after the header");
+  return table;
+}
+
+std::optional<Dimension> ChannelDimension(const std::string& channel) {
+  if (channel == "t") return Dimension::kTime;
+  if (channel == "x" || channel == "y" || channel == "z" || channel == "orbit_radius") return Dimension::kLength;
+  if (channel == "rotor_speed" || channel == "ring_speed" || channel == "whirl_speed")
+    return Dimension::kAngularSpeed;
+  if (channel == "radial_force" || channel == "axial_force") return Dimension::kForce;
+  if (channel.rfind("T_", 0) == 0 && channel.size() > 2) return Dimension::kTemperature;
+  return std::nullopt;
+}
+
+std::vector<calibration::MeasuredChannel> BuildChannels(const CsvTable& table, const ColumnMap& time,
+                                                        const std::vector<ColumnMap>& channels) {
+  auto column_of = [&](const ColumnMap& map) -> std::size_t {
+    for (std::size_t i = 0; i < table.names.size(); ++i)
+      if (table.names[i] == map.column) return i;
+    Fail(table.path, table.header_line, 1,
+         fmt::format("missing column '{}' (mapped to channel '{}' at {}); the file has: {}", map.column,
+                     map.channel, map.where, Names(table.names)));
+  };
+  auto unit_of = [&](const ColumnMap& map) -> const Unit& {
+    const Dimension dimension = *ChannelDimension(map.channel);
+    const Unit* unit = FindUnit(map.unit);
+    if (!unit || unit->dimension != dimension)
+      throw InputError(fmt::format("{}: {}: unit '{}' {}; channel '{}' takes {} ({})", map.where, map.channel,
+                                   map.unit, unit ? "has the wrong dimension" : "is not known", map.channel,
+                                   DimensionDescription(dimension), JoinedUnitNamesFor(dimension)));
+    return *unit;
+  };
+  const std::size_t t_column = column_of(time);
+  const Unit& t_unit = unit_of(time);
+  std::vector<double> times;
+  for (std::size_t row = 0; row < table.columns[t_column].size(); ++row) {
+    const double t = ToSi(t_unit, table.columns[t_column][row]) - time.offset_si;
+    if (!times.empty() && !(t > times.back()))
+      Fail(table.path, table.row_lines[row], 1,
+           fmt::format("row {}, column '{}': time not increasing: {} after {} (in {})", row + 1, time.column,
+                       FormatNumber(table.columns[t_column][row]),
+                       FormatNumber(table.columns[t_column][row - 1]), time.unit));
+    times.push_back(t);
+  }
+  std::vector<calibration::MeasuredChannel> out;
+  for (const ColumnMap& map : channels) {
+    const std::size_t c = column_of(map);
+    const Unit& unit = unit_of(map);
+    calibration::MeasuredChannel channel;
+    channel.name = map.channel;
+    channel.times = times;
+    for (const double v : table.columns[c]) channel.values.push_back(ToSi(unit, v) - map.offset_si);
+    out.push_back(std::move(channel));
+  }
+  return out;
+}
+
+}  // namespace tdb::cli

@@ -1,0 +1,54 @@
+// Measured drop data: the CSV files a calibrate study references, one per drop. A small strict reader of its own
+// (a packaged CSV reader is not part of the set-up): comment lines starting with '#' at the top (the synthetic
+// files carry their provenance there), then a header of column names, then rows of numbers separated by
+// commas. Every problem is one located line, `FILE:LINE:COL: what is wrong`, thrown as InputError (exit 2).
+#ifndef TDB_CLI_MEASURED_DATA_H_
+#define TDB_CLI_MEASURED_DATA_H_
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "calibration/measured_drop.h"
+#include "cli/units.h"
+
+namespace tdb::cli {
+
+// A CSV file as read: the header's names and each column's numbers (finite), with where each column starts.
+struct CsvTable {
+  std::string path;
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;  // columns[c][row]
+  std::vector<int> header_columns;           // 1-based column of each name in the header line
+  int header_line = 1;                       // 1-based
+  int first_data_line = 2;                   // 1-based line of row 0
+  std::vector<int> row_lines;                // 1-based line of each row
+};
+
+// Reads `path`; throws InputError on a missing file, an empty header, a duplicate name, a row with too few or
+// too many cells, a cell that is not a number (row and column named), NaN or infinity.
+CsvTable ReadCsvTable(const std::string& path);
+
+// How one measured channel is read from the table: the column, the unit its numbers are in, and the sensor
+// offset to subtract (in the same dimension, SI).
+struct ColumnMap {
+  std::string channel;   // simulated channel name ("z", "axial_force", ...) or "t"
+  std::string column;    // header name
+  std::string unit;      // unit name as written (units.h), e.g. "um", "kN", "ms"
+  double offset_si = 0;  // [SI] subtracted from every value
+  std::string where;     // "STUDY:LINE:COL" of the map entry, for messages about it
+};
+
+// The dimension a measured channel has (x, y, z, orbit_radius: length; *_speed: angular speed; *_force: force;
+// T_*: temperature; t: time), or nothing for a channel the simulator does not write.
+std::optional<Dimension> ChannelDimension(const std::string& channel);
+
+// The channels of `table` in SI with offsets removed: `time` is the time column, the rest become channels.
+// Throws InputError naming the CSV location: an unknown column in the map (with the columns the file has), a
+// unit not known or of the wrong dimension, time not strictly increasing (row and value).
+std::vector<calibration::MeasuredChannel> BuildChannels(const CsvTable& table, const ColumnMap& time,
+                                                        const std::vector<ColumnMap>& channels);
+
+}  // namespace tdb::cli
+
+#endif  // TDB_CLI_MEASURED_DATA_H_

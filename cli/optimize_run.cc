@@ -1,0 +1,402 @@
+#include "cli/optimize_run.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "cli/atomic_file.h"
+#include "cli/effective_study.h"
+#include "cli/study_loader.h"
+#include "cli/study_schema.h"
+#include "cli/sweep.h"
+#include "cli/version.h"
+#include "optim/optimize_design.h"
+
+namespace tdb::cli {
+namespace {
+
+using optim::DesignPoint;
+using optim::DesignResult;
+using optim::ScenarioOutcome;
+
+void SetKey(ModelParameters& model, const KeySpec& spec, double value) {
+  StudyParameters parameters{model, SimulationOptions{}};
+  spec.set(parameters, value);
+  model = parameters.model;
+}
+
+std::string Num(double value) { return std::isfinite(value) ? fmt::format("{:.17g}", value) : std::string(); }
+
+// "peak_radial_force_N" -> "N", "temperature_rise_K.inner_ring" -> "K"
+std::string MetricUnit(const std::string& name) {
+  const std::string base = name.substr(0, name.find('.'));
+  static const std::vector<std::pair<std::string, std::string>> suffixes = {
+      {"_rad_s", "rad/s"}, {"_K_per_s", "K/s"}, {"_Pa", "Pa"}, {"_N", "N"}, {"_K", "K"},
+      {"_J", "J"},         {"_s", "s"},         {"_m", "m"}};
+  for (const auto& [suffix, unit] : suffixes)
+    if (base.size() > suffix.size() && base.compare(base.size() - suffix.size(), suffix.size(), suffix) == 0)
+      return unit;
+  return "-";
+}
+
+std::string Quote(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"') out += '"';
+    out += (c == '\n' || c == '\r') ? ' ' : c;
+  }
+  return out + "\"";
+}
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        fields.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        fields.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields.emplace_back();
+    } else {
+      fields.back() += c;
+    }
+  }
+  return fields;
+}
+
+double ParseCell(const std::string& text) {
+  if (text.empty()) return optim::kNaN;
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  return end && *end == '\0' ? value : optim::kNaN;
+}
+
+struct CsvLayout {
+  std::vector<std::string> header;
+  std::vector<std::string> metric_names;
+};
+
+CsvLayout Layout(const optim::DesignProblem& problem) {
+  CsvLayout layout;
+  layout.metric_names = optim::DesignMetricNames();
+  auto& h = layout.header;
+  h.push_back("index [-]");
+  for (const auto& v : problem.variables) {
+    const KeySpec* spec = FindKey(v.name);
+    const std::string unit = spec ? std::string(spec->SiUnit()) : std::string();
+    h.push_back(fmt::format("{} [{}]", v.name, unit.empty() ? "-" : unit));
+  }
+  h.push_back("objective [-]");
+  for (const auto& c : problem.constraints)
+    h.push_back(fmt::format("constraint {} {} {} [{}]", c.metric, optim::ConstraintSenseName(c.sense),
+                            FormatNumber(c.limit), MetricUnit(c.metric)));
+  h.push_back("feasible [-]");
+  h.push_back("status [-]");
+  h.push_back("message [-]");
+  for (const auto& s : problem.scenarios) {
+    h.push_back(s.name + ".status [-]");
+    for (const std::string& m : layout.metric_names) h.push_back(fmt::format("{}.{} [{}]", s.name, m, MetricUnit(m)));
+  }
+  return layout;
+}
+
+std::string CsvRow(const CsvLayout& layout, const optim::DesignEvaluationRecord& r) {
+  std::vector<std::string> cells;
+  cells.push_back(std::to_string(r.index));
+  for (const double x : r.x_si) cells.push_back(Num(x));
+  cells.push_back(Num(r.objective));
+  for (const double c : r.constraint_values) cells.push_back(Num(c));
+  cells.push_back(r.feasible ? "1" : "0");
+  cells.push_back(r.ok ? "ok" : "failed");
+  cells.push_back(Quote(r.message));
+  for (const ScenarioOutcome& s : *r.scenarios) {
+    cells.push_back(SimulationStatusName(s.status));
+    for (const std::string& m : layout.metric_names) {
+      const auto value = optim::FindMetric(s.metrics, m);
+      cells.push_back(value ? Num(*value) : std::string());
+    }
+  }
+  std::string line;
+  for (std::size_t i = 0; i < cells.size(); ++i) line += (i ? "," : "") + cells[i];
+  return line + "\n";
+}
+
+std::string HeaderText(const std::string& hash, const CsvLayout& layout) {
+  std::string text = "# study-hash: " + hash + "\n";
+  for (std::size_t i = 0; i < layout.header.size(); ++i) text += (i ? "," : "") + layout.header[i];
+  return text + "\n";
+}
+
+// The seeds of an earlier evaluations.csv (its rows past the header)
+std::vector<optim::DesignSeed> ReadSeeds(const std::string& path, const std::string& hash,
+                                         const optim::DesignProblem& problem, const CsvLayout& layout,
+                                         std::string* rows_text) {
+  std::ifstream in(path);
+  std::vector<optim::DesignSeed> seeds;
+  if (!in) return seeds;
+  std::string line;
+  std::getline(in, line);
+  const std::string expected = "# study-hash: " + hash;
+  if (line != expected)
+    throw InputError(fmt::format(
+        "{}: written by a different study ({}; this study's is {}): the study changed since that run, so its "
+        "evaluations cannot be replayed; use another -o, or delete the file to start again",
+        path, line.rfind("# study-hash: ", 0) == 0 ? line.substr(14) : "no study hash", hash));
+  std::getline(in, line);
+  if (SplitCsv(line) != layout.header)
+    throw InputError(fmt::format("{}: its columns do not match this study's; use another -o", path));
+  const std::size_t n = problem.variables.size();
+  const std::size_t first_scenario = 1 + n + 1 + problem.constraints.size() + 3;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const std::vector<std::string> cells = SplitCsv(line);
+    if (cells.size() != layout.header.size()) break;  // a torn last line cannot happen (atomic), but be safe
+    optim::DesignSeed seed;
+    for (std::size_t j = 0; j < n; ++j) seed.x_si.push_back(ParseCell(cells[1 + j]));
+    const std::string message = cells[first_scenario - 1];
+    std::size_t column = first_scenario;
+    for (const auto& scenario : problem.scenarios) {
+      ScenarioOutcome outcome;
+      outcome.scenario = scenario.name;
+      outcome.status = optim::SimulationStatusFromName(cells[column++]).value_or(SimulationStatus::kIntegratorFailure);
+      if (!outcome.ok()) outcome.message = message;
+      for (const std::string& m : layout.metric_names) outcome.metrics.emplace_back(m, ParseCell(cells[column++]));
+      seed.scenarios.push_back(std::move(outcome));
+    }
+    seeds.push_back(std::move(seed));
+    *rows_text += line + "\n";
+  }
+  return seeds;
+}
+
+nlohmann::ordered_json NumberJson(double value) {
+  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
+}
+
+nlohmann::ordered_json PointJson(const DesignResult& result, const DesignPoint& point,
+                                 const optim::DesignProblem& problem) {
+  nlohmann::ordered_json j;
+  nlohmann::ordered_json x = nlohmann::ordered_json::object();
+  for (std::size_t i = 0; i < point.x_si.size() && i < result.variable_names.size(); ++i)
+    x[result.variable_names[i]] = NumberJson(point.x_si[i]);
+  j["x"] = x;
+  j["ok"] = point.ok;
+  j["message"] = point.message;
+  j["objective"] = NumberJson(point.objective);
+  nlohmann::ordered_json terms = nlohmann::ordered_json::object();
+  for (std::size_t i = 0; i < point.objective_terms.size() && i < result.term_metrics.size(); ++i)
+    terms[result.term_metrics[i]] = NumberJson(point.objective_terms[i]);
+  j["objective_terms"] = terms;
+  nlohmann::ordered_json constraints = nlohmann::ordered_json::object();
+  for (std::size_t i = 0; i < point.constraint_values.size() && i < problem.constraints.size(); ++i)
+    constraints[problem.constraints[i].metric] = NumberJson(point.constraint_values[i]);
+  j["constraints"] = constraints;
+  j["feasible"] = point.feasible;
+  nlohmann::ordered_json scenarios = nlohmann::ordered_json::object();
+  for (const ScenarioOutcome& s : point.scenarios) {
+    nlohmann::ordered_json metrics = nlohmann::ordered_json::object();
+    for (const auto& [name, value] : s.metrics) metrics[name] = NumberJson(value);
+    scenarios[s.scenario] = {{"status", SimulationStatusName(s.status)}, {"message", s.message}, {"metrics", metrics}};
+  }
+  j["scenarios"] = scenarios;
+  return j;
+}
+
+double ScenarioMetric(const DesignPoint& point, std::size_t scenario, const std::string& metric) {
+  if (scenario >= point.scenarios.size()) return optim::kNaN;
+  return optim::FindMetric(point.scenarios[scenario].metrics, metric).value_or(optim::kNaN);
+}
+
+}  // namespace
+
+optim::DesignProblem BuildDesignProblem(const OptimizeDefinition& d, const StudyParameters& base) {
+  optim::DesignProblem problem;
+  problem.base_model = base.model;
+  problem.simulation = base.options;
+  for (const OptimizeVariableDef& v : d.variables) {
+    optim::DesignVariable variable;
+    variable.name = v.key;
+    const KeySpec* spec = FindKey(v.key);
+    if (spec) variable.set = [spec](ModelParameters& model, double value) { SetKey(model, *spec, value); };
+    variable.lower = v.lower;
+    variable.upper = v.upper;
+    variable.initial = v.initial;
+    variable.scaling = v.log_scale ? optim::Scaling::kLog : optim::Scaling::kLinear;
+    problem.variables.push_back(std::move(variable));
+  }
+  for (const OptimizeScenarioDef& s : d.scenarios) {
+    optim::Scenario scenario;
+    scenario.name = s.name;
+    const auto set = s.set;
+    scenario.apply = [set](ModelParameters& model) {
+      for (const auto& [key, value] : set)
+        if (const KeySpec* spec = FindKey(key)) SetKey(model, *spec, value);
+    };
+    problem.scenarios.push_back(std::move(scenario));
+  }
+  for (const OptimizeTermDef& t : d.terms) problem.objective.terms.push_back({t.metric, t.weight, t.reference});
+  problem.objective.aggregation = d.aggregate == "mean" ? optim::Aggregation::kMean : optim::Aggregation::kMax;
+  for (const OptimizeConstraintDef& c : d.constraints) {
+    optim::MetricConstraint constraint;
+    constraint.metric = c.metric;
+    constraint.sense = c.at_most ? optim::ConstraintSense::kAtMost : optim::ConstraintSense::kAtLeast;
+    constraint.limit = c.limit;
+    if (c.aggregate == "max") constraint.aggregation = optim::Aggregation::kMax;
+    if (c.aggregate == "mean") constraint.aggregation = optim::Aggregation::kMean;
+    if (c.aggregate == "min") constraint.aggregation = optim::Aggregation::kMin;
+    problem.constraints.push_back(constraint);
+  }
+  return problem;
+}
+
+optim::OptimizerOptions OptimizerOptionsOf(const OptimizeDefinition& d, int max_threads) {
+  optim::OptimizerOptions options;
+  options.algorithm = optim::AlgorithmFromName(d.algorithm).value_or(optim::Algorithm::kLnCobyla);
+  options.local_algorithm = optim::AlgorithmFromName(d.local_algorithm).value_or(optim::Algorithm::kLnSbplx);
+  options.max_evaluations = d.max_evaluations;
+  options.max_time_s = d.max_time_s;
+  options.xtol_rel = d.xtol_rel;
+  options.ftol_rel = d.ftol_rel;
+  options.initial_step = d.initial_step;
+  options.feasibility_tolerance = d.feasibility_tolerance;
+  options.max_threads = max_threads;
+  return options;
+}
+
+OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& folder,
+                               const OptimizeRunOptions& run_options) {
+  const optim::DesignProblem problem = BuildDesignProblem(study.optimize, study.parameters);
+  const optim::OptimizerOptions options = OptimizerOptionsOf(study.optimize, run_options.threads);
+  const CsvLayout layout = Layout(problem);
+
+  // the fingerprint: the effective study without the optimizer settings (a bigger budget may resume)
+  Study hashed = study;
+  const OptimizeDefinition defaults;
+  hashed.optimize.algorithm = defaults.algorithm;
+  hashed.optimize.local_algorithm = defaults.local_algorithm;
+  hashed.optimize.max_evaluations = defaults.max_evaluations;
+  hashed.optimize.max_time_s = defaults.max_time_s;
+  hashed.optimize.xtol_rel = defaults.xtol_rel;
+  hashed.optimize.ftol_rel = defaults.ftol_rel;
+  hashed.optimize.initial_step = defaults.initial_step;
+  hashed.name.clear();
+  hashed.description.clear();
+  const std::string hash = Fingerprint(EffectiveStudyYaml(hashed));
+
+  const std::filesystem::path csv_path = folder / "evaluations.csv";
+  std::string rows;
+  const std::vector<optim::DesignSeed> seeds = ReadSeeds(csv_path.string(), hash, problem, layout, &rows);
+  const std::string header = HeaderText(hash, layout);
+  WriteFileAtomically(csv_path, header + rows);
+
+  const auto start = std::chrono::steady_clock::now();
+  const DesignResult result = optim::OptimizeDesign(problem, options, seeds, [&](const optim::DesignEvaluationRecord& r) {
+    if (!r.replayed) {
+      rows += CsvRow(layout, r);
+      WriteFileAtomically(csv_path, header + rows);
+    }
+    if (!run_options.quiet) {
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::string x;
+      for (std::size_t i = 0; i < r.x_si.size(); ++i)
+        x += fmt::format("{}{}={:.4g}", i ? " " : "", problem.variables[i].name, r.x_si[i]);
+      std::cerr << fmt::format("tdb: evaluation {:3d}{} {:6.1f} s  J={:<10.6g} {}  {}{}\n", r.index,
+                               r.replayed ? " (replayed)" : "", seconds, r.objective,
+                               r.feasible ? "feasible  " : "infeasible", x,
+                               r.ok ? std::string() : "  failed: " + r.message);
+    }
+  });
+
+  if (result.status == optim::OptimizationStatus::kInvalidInput) throw InputError("optimize: " + result.message);
+
+  // summary.json
+  nlohmann::ordered_json summary;
+  summary["tool"] = {{"version", ToolVersion()}, {"git", GitRevision()}};
+  summary["study"] = study.name;
+  summary["kind"] = "optimize";
+  summary["status"] = result.ok() ? "ok" : "failed";
+  summary["message"] = result.message;
+  nlohmann::ordered_json o;
+  o["algorithm"] = result.algorithm;
+  o["algorithm_note"] = result.algorithm_note;
+  o["status"] = optim::OptimizationStatusName(result.status);
+  o["termination"] = result.termination_reason;
+  o["evaluations"] = result.evaluations;
+  o["simulated"] = result.simulated;
+  o["replayed"] = result.replayed;
+  o["simulations"] = result.simulations;
+  o["wall_time_s"] = result.wall_time_s;
+  o["evaluations_per_second"] = NumberJson(result.evaluations_per_second);
+  o["objective"] = {{"terms", result.term_metrics}, {"aggregate", result.aggregation}, {"references", result.references}};
+  o["baseline"] = PointJson(result, result.baseline, problem);
+  o["optimum"] = PointJson(result, result.optimum, problem);
+  o["improvement_percent"] = NumberJson(result.improvement_percent);
+  nlohmann::ordered_json constraints = nlohmann::ordered_json::array();
+  for (const optim::ConstraintActivity& c : result.constraints)
+    constraints.push_back({{"metric", c.metric},
+                           {"sense", optim::ConstraintSenseName(c.sense)},
+                           {"limit", NumberJson(c.limit)},
+                           {"value", NumberJson(c.value)},
+                           {"margin", NumberJson(c.margin)},
+                           {"relative_margin", NumberJson(c.relative_margin)},
+                           {"activity", optim::ConstraintStateName(c.state)}});
+  o["constraints"] = constraints;
+  summary["optimize"] = o;
+
+  // best.yaml: a simulate study of the optimum design (the first scenario's overrides are not applied)
+  if (!result.optimum.x_si.empty()) {
+    Study best;
+    best.name = study.name + "_best";
+    best.kind = StudyKind::kSimulate;
+    best.description = fmt::format("the optimum of optimize study '{}' (objective {:.6g}, {} evaluations); the "
+                                   "scenarios' overrides are not applied",
+                                   study.name, result.optimum.objective, result.evaluations);
+    best.parameters.model = result.optimum_model;
+    best.parameters.options = study.parameters.options;
+    WriteFileAtomically(folder / "best.yaml", EffectiveStudyYaml(best));
+  }
+  WriteFileAtomically(folder / "summary.json", summary.dump(2) + "\n");
+
+  OptimizeRunOutcome outcome;
+  outcome.exit_code = result.ok() ? 0 : 3;
+  std::string& b = outcome.brief;
+  b += fmt::format("optimize: {} ({}), {} evaluations in {:.1f} s (replayed {}, computed {})\n",
+                   optim::OptimizationStatusName(result.status), result.algorithm, result.evaluations,
+                   result.wall_time_s, result.replayed, result.simulated);
+  b += fmt::format("  objective: baseline {:.6g} -> optimum {:.6g} ({:+.1f} %)\n", result.baseline.objective,
+                   result.optimum.objective, -result.improvement_percent);
+  for (std::size_t s = 0; s < problem.scenarios.size(); ++s)
+    b += fmt::format("  {}: peak radial force {:.4g} -> {:.4g} N, inner-ring temperature rise {:.3g} -> {:.3g} K\n",
+                     problem.scenarios[s].name, ScenarioMetric(result.baseline, s, "peak_radial_force_N"),
+                     ScenarioMetric(result.optimum, s, "peak_radial_force_N"),
+                     ScenarioMetric(result.baseline, s, "temperature_rise_K.inner_ring"),
+                     ScenarioMetric(result.optimum, s, "temperature_rise_K.inner_ring"));
+  std::string x;
+  for (std::size_t i = 0; i < result.optimum.x_si.size(); ++i)
+    x += fmt::format("{}{} = {:.5g}", i ? ", " : "", problem.variables[i].name, result.optimum.x_si[i]);
+  b += "  optimum: " + x + "\n";
+  for (const optim::ConstraintActivity& c : result.constraints)
+    b += fmt::format("  constraint {} {} {:.4g}: {:.4g} ({})\n", c.metric, optim::ConstraintSenseName(c.sense),
+                     c.limit, c.value, optim::ConstraintStateName(c.state));
+  if (!result.ok()) b += "  " + result.message + "\n";
+  return outcome;
+}
+
+}  // namespace tdb::cli

@@ -1,0 +1,41 @@
+// `tdb run` of a study of kind optimize: the DesignProblem of the study, the optimization through
+// optim::OptimizeDesign, and what it writes in DIR: evaluations.csv (rewritten atomically after every
+// evaluation; its first line `# study-hash: H` fingerprints the effective study without the optimizer settings,
+// so a rerun with the same -o replays it, and refuses to when the study changed), summary.json and best.yaml.
+#ifndef TDB_CLI_OPTIMIZE_RUN_H_
+#define TDB_CLI_OPTIMIZE_RUN_H_
+
+#include <filesystem>
+#include <string>
+
+#include "cli/optimize_study.h"
+#include "optim/design_problem.h"
+#include "optim/optimizer.h"
+
+namespace tdb::cli {
+
+struct Study;
+struct StudyParameters;
+
+// The problem of an optimize section over the study's model (base model and simulation options).
+optim::DesignProblem BuildDesignProblem(const OptimizeDefinition& definition, const StudyParameters& base);
+optim::OptimizerOptions OptimizerOptionsOf(const OptimizeDefinition& definition, int max_threads);
+
+struct OptimizeRunOptions {
+  int threads = 0;     // <= 0: all cores
+  bool quiet = false;  // no per-evaluation lines
+};
+
+struct OptimizeRunOutcome {
+  int exit_code = 0;   // 0 ok, 3 the optimizer failed
+  std::string brief;   // what improved, for the terminal
+};
+
+// Runs the optimization into `folder` (created, study.yaml written by the caller). Throws InputError (a resume of
+// a changed study) and OutputError.
+OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& folder,
+                               const OptimizeRunOptions& options);
+
+}  // namespace tdb::cli
+
+#endif  // TDB_CLI_OPTIMIZE_RUN_H_

@@ -1,0 +1,273 @@
+// `tdb run` and `tdb check` of kind calibrate through the executable: every located error of the measured-data
+// CSV files (exit 2), and a small synthetic fit (1 drop, 40 ms, 2 parameters) that writes summary.json,
+// traces.csv and calibrated.yaml and recovers the truth within two standard errors.
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "calibration/synthetic_data.h"
+#include "cli/study_schema.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+const std::string kTdb = TDB_BINARY_DIR "/bin/tdb";
+
+std::string Read(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void Write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+std::string Quote(const std::string& argument) {
+  std::string quoted = "'";
+  for (char c : argument) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+struct Outcome {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+// the study of the tests: one drop at the default model (the truth: contact.kappa 0.1 s/m,
+// tdb.support.axial_stiffness 1e9 N/m), z and axial_force over 40 ms
+std::string Study(const std::string& columns = "{t: {column: time, unit: s}, z: {column: z, unit: m}, "
+                                               "axial_force: {column: Fa, unit: N}}") {
+  return "study: {name: small_calibration, kind: calibrate}\n"
+         "simulation: {duration: 40 ms, relative_tolerance: 1e-6}\n"
+         "calibrate:\n"
+         "  drops:\n"
+         "    - file: drop.csv\n"
+         "      columns: " + columns + "\n"
+         "  parameters:\n"
+         "    - {key: contact.kappa, lower: 0.01 s/m, upper: 1 s/m, initial: 0.2 s/m}\n"
+         "    - {key: tdb.support.axial_stiffness, lower: 1e8 N/m, upper: 1e10 N/m, initial: 2e9 N/m, scale: log}\n"
+         "  time_series:\n"
+         "    - {channel: z, sigma: 1 um, until: 40 ms}\n"
+         "    - {channel: axial_force, sigma: 200 N, until: 40 ms}\n"
+         "  max_iterations: 30\n";
+}
+
+class CalibrateCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char pattern[] = "/tmp/tdb_calibrate_cli_test.XXXXXX";
+    ASSERT_NE(mkdtemp(pattern), nullptr);
+    dir_ = pattern;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Outcome Tdb(const std::vector<std::string>& args) {
+    std::string command = "cd " + Quote(dir_.string()) + " && " + Quote(kTdb);
+    for (const std::string& arg : args) command += " " + Quote(arg);
+    command += " 2>" + Quote((dir_ / ".stderr").string());
+    Outcome outcome;
+    FILE* pipe = popen(command.c_str(), "r");
+    if (pipe == nullptr) return outcome;
+    char buffer[4096];
+    for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) outcome.out.append(buffer, n);
+    const int status = pclose(pipe);
+    outcome.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    outcome.err = Read(dir_ / ".stderr");
+    fs::remove(dir_ / ".stderr");
+    return outcome;
+  }
+
+  // `tdb check s.yaml` with drop.csv = `csv`
+  Outcome CheckWithCsv(const std::string& csv, const std::string& study = Study()) {
+    Write(dir_ / "drop.csv", csv);
+    Write(dir_ / "s.yaml", study);
+    return Tdb({"check", "s.yaml"});
+  }
+
+  fs::path dir_;
+};
+
+const char kGoodCsv[] =
+    "# a comment at the top\n"
+    "time,z,Fa\n"
+    "0,0,0\n"
+    "0.001,-1e-6,10\n"
+    "0.002,-2e-6,20\n";
+
+TEST_F(CalibrateCli, AGoodFileChecks) {
+  const Outcome outcome = CheckWithCsv(kGoodCsv);
+  EXPECT_EQ(outcome.status, 0) << outcome.err;
+  EXPECT_THAT(outcome.out, HasSubstr("calibrate:\n  drops:\n"));
+}
+
+TEST_F(CalibrateCli, MissingColumn) {
+  const Outcome outcome = CheckWithCsv("time,z\n0,0\n0.001,1e-6\n");
+  EXPECT_EQ(outcome.status, 2);
+  EXPECT_THAT(outcome.err, StartsWith("drop.csv:1:1: missing column 'Fa' (mapped to channel 'axial_force' at s.yaml:6:"));
+  EXPECT_THAT(outcome.err, HasSubstr("the file has: time, z"));
+}
+
+TEST_F(CalibrateCli, UnknownChannelInTheColumnMap) {
+  const Outcome outcome = CheckWithCsv(
+      kGoodCsv, Study("{t: {column: time, unit: s}, zz: {column: z, unit: m}, axial_force: {column: Fa, unit: N}}"));
+  EXPECT_EQ(outcome.status, 2);
+  EXPECT_THAT(outcome.err, StartsWith("s.yaml:6:45: calibrate.drops[0].columns.zz: unknown channel;"));
+}
+
+TEST_F(CalibrateCli, ARowWithTooFewCells) {
+  const Outcome outcome = CheckWithCsv("time,z,Fa\n0,0,0\n0.001,1e-6\n");
+  EXPECT_EQ(outcome.status, 2);
+  EXPECT_THAT(outcome.err, StartsWith("drop.csv:3:11: row 2: expected 3 cells (time, z, Fa), got 2"));
+}
+
+TEST_F(CalibrateCli, NonNumericCellNamesRowAndColumn) {
+  const Outcome outcome = CheckWithCsv("# c\ntime,z,Fa\n0,0,0\n0.001, abc ,10\n");
+  EXPECT_EQ(outcome.status, 2);
+  EXPECT_THAT(outcome.err, StartsWith("drop.csv:4:8: row 2, column 'z': expected a number, got 'abc'"));
+}
+
+TEST_F(CalibrateCli, TimeNotIncreasing) {
+  const Outcome outcome = CheckWithCsv("time,z,Fa\n0,0,0\n0.002,0,0\n0.002,0,0\n");
+  EXPECT_EQ(outcome.status, 2);
+  EXPECT_THAT(outcome.err, StartsWith("drop.csv:4:1: row 3, column 'time': time not increasing: 0.002 after 0.002"));
+}
+
+TEST_F(CalibrateCli, NaN) {
+  const Outcome outcome = CheckWithCsv("time,z,Fa\n0,0,0\n0.001,0,nan\n");
+  EXPECT_EQ(outcome.status, 2);
+  EXPECT_THAT(outcome.err, StartsWith("drop.csv:3:9: row 2, column 'Fa': NaN"));
+}
+
+TEST_F(CalibrateCli, UnitNotKnown) {
+  const Outcome outcome = CheckWithCsv(
+      kGoodCsv,
+      Study("{t: {column: time, unit: s}, z: {column: z, unit: furlong}, axial_force: {column: Fa, unit: N}}"));
+  EXPECT_EQ(outcome.status, 2);
+  EXPECT_THAT(outcome.err,
+              StartsWith("s.yaml:6:66: calibrate.drops[0].columns.z.unit: unit 'furlong' is not known; channel 'z' "
+                         "is a length, in m, mm, um"));
+}
+
+TEST_F(CalibrateCli, UnitOfTheWrongDimension) {
+  const Outcome outcome = CheckWithCsv(
+      kGoodCsv, Study("{t: {column: time, unit: s}, z: {column: z, unit: m}, axial_force: {column: Fa, unit: mm}}"));
+  EXPECT_EQ(outcome.status, 2);
+  EXPECT_THAT(outcome.err, HasSubstr("calibrate.drops[0].columns.axial_force.unit: unit 'mm' has the wrong dimension"));
+}
+
+TEST_F(CalibrateCli, MissingFile) {
+  Write(dir_ / "s.yaml", Study());
+  const Outcome outcome = Tdb({"check", "s.yaml"});
+  EXPECT_EQ(outcome.status, 2);
+  EXPECT_THAT(outcome.err, StartsWith("drop.csv: cannot open: No such file or directory"));
+}
+
+// a 40 ms drop of the default model, with noise, written in SI
+std::string SyntheticCsv() {
+  tdb::SimulationOptions options;
+  options.duration = 0.04;
+  options.output_interval = 1e-4;
+  options.relative_tolerance = 1e-6;
+  tdb::calibration::SyntheticDropOptions synthetic;
+  synthetic.sample_rate = 10e3;
+  synthetic.channels = {{"z", 1e-6, 0.0}, {"axial_force", 200.0, 0.0}};
+  synthetic.seed = 7;
+  const tdb::calibration::SyntheticDropResult result =
+      tdb::calibration::GenerateSyntheticDrop(tdb::ModelParameters{}, options, synthetic);
+  EXPECT_TRUE(result.ok) << result.message;
+  std::string csv = "# SYNTHETIC: default model, seed 7\ntime,z,Fa\n";
+  const auto* z = result.drop.Find("z");
+  const auto* force = result.drop.Find("axial_force");
+  for (std::size_t i = 0; i < z->times.size(); ++i)
+    csv += tdb::cli::FormatNumber(z->times[i]) + "," + tdb::cli::FormatNumber(z->values[i]) + "," +
+           tdb::cli::FormatNumber(force->values[i]) + "\n";
+  return csv;
+}
+
+TEST_F(CalibrateCli, RunRecoversTheTruthAndWritesItsFiles) {
+  Write(dir_ / "drop.csv", SyntheticCsv());
+  Write(dir_ / "s.yaml", Study());
+  const Outcome outcome = Tdb({"run", "s.yaml", "-o", "out"});
+  ASSERT_EQ(outcome.status, 0) << outcome.err << outcome.out;
+  EXPECT_THAT(outcome.out, HasSubstr("contact.kappa"));
+  EXPECT_THAT(outcome.out, HasSubstr("+-"));
+
+  const nlohmann::json summary = nlohmann::json::parse(Read(dir_ / "out" / "summary.json"));
+  EXPECT_EQ(summary["kind"], "calibrate");
+  EXPECT_EQ(summary["status"], "ok");
+  EXPECT_EQ(summary["study"], "small_calibration");
+  for (const char* key : {"version", "git"}) EXPECT_TRUE(summary["tool"].contains(key)) << key;
+  const nlohmann::json& c = summary["calibrate"];
+  for (const char* key : {"estimates", "offsets", "correlation", "identifiable", "warnings", "notes", "residual_rms",
+                          "history", "simulations", "wall_time_s"})
+    EXPECT_TRUE(c.contains(key)) << key;
+  EXPECT_TRUE(c["correlation"].contains("labels"));
+  EXPECT_TRUE(c["correlation"].contains("matrix"));
+  EXPECT_TRUE(c["identifiable"].get<bool>());
+  EXPECT_FALSE(c["history"].empty());
+  ASSERT_EQ(c["residual_rms"].size(), 2u);
+  const double truth[] = {0.1, 1e9};
+  ASSERT_EQ(c["estimates"].size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const nlohmann::json& e = c["estimates"][i];
+    for (const char* key : {"key", "value", "standard_error", "relative_standard_error", "identifiable", "at_bound"})
+      EXPECT_TRUE(e.contains(key)) << key;
+    const double value = e["value"], se = e["standard_error"];
+    EXPECT_GT(se, 0.0);
+    EXPECT_LE(std::abs(value - truth[i]), 2 * se) << e["key"] << " = " << value << " +- " << se;
+    EXPECT_FALSE(e["at_bound"].get<bool>());
+  }
+  EXPECT_EQ(c["estimates"][0]["key"], "contact.kappa");
+
+  const std::string traces = Read(dir_ / "out" / "traces.csv");
+  EXPECT_THAT(traces, StartsWith("drop,drop_name,channel,unit,t [s],measured,simulated_initial,simulated_fitted\n"));
+  EXPECT_THAT(traces, HasSubstr(",axial_force,N,"));
+  EXPECT_THAT(traces, HasSubstr(",z,m,"));
+
+  // calibrated.yaml: a simulate study with the fitted values, which `tdb check` accepts
+  const std::string calibrated = Read(dir_ / "out" / "calibrated.yaml");
+  EXPECT_THAT(calibrated, HasSubstr("kind: simulate"));
+  EXPECT_THAT(calibrated, HasSubstr("  kappa: " + tdb::cli::FormatNumber(c["estimates"][0]["value"].get<double>())));
+  const Outcome check = Tdb({"check", "out/calibrated.yaml"});
+  EXPECT_EQ(check.status, 0) << check.err;
+  // the effective study repeats the run's input
+  const Outcome check_effective = Tdb({"check", "out/study.yaml"});
+  EXPECT_EQ(check_effective.status, 0) << check_effective.err;
+  EXPECT_EQ(check_effective.out, Read(dir_ / "out" / "study.yaml"));
+}
+
+TEST_F(CalibrateCli, InitWritesACalibrateStudy) {
+  const Outcome outcome = Tdb({"init", "c.yaml", "--kind", "calibrate"});
+  EXPECT_EQ(outcome.status, 0) << outcome.err;
+  const std::string text = Read(dir_ / "c.yaml");
+  EXPECT_THAT(text, HasSubstr("kind: calibrate"));
+  EXPECT_THAT(text, HasSubstr("\ncalibrate:\n  drops:"));
+  // with its data file in place, the template checks
+  fs::create_directories(dir_ / "data");
+  Write(dir_ / "data" / "drop_ca0.2mm.csv", "time,z_um,Fa_kN\n0,0,0\n1,1,1\n60,0,0\n");
+  const Outcome check = Tdb({"check", "c.yaml"});
+  EXPECT_EQ(check.status, 0) << check.err;
+}
+
+TEST_F(CalibrateCli, TheExampleStudyChecks) {
+  const Outcome outcome = Tdb({"check", std::string(TDB_SOURCE_DIR) + "/studies/paper_calibration.yaml"});
+  EXPECT_EQ(outcome.status, 0) << outcome.err;
+}
+
+}  // namespace

@@ -1,0 +1,236 @@
+// `tdb run` of kind optimize through the executable: the files it writes, best.yaml repeating the optimum, the
+// resume by replaying evaluations.csv, located errors of the optimize section, and the monotone case.
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+using ::testing::HasSubstr;
+
+const std::string kTdb = TDB_BINARY_DIR "/bin/tdb";
+
+std::string Read(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void Write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+std::string Quote(const std::string& text) {
+  std::string quoted = "'";
+  for (const char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+struct Outcome {
+  int status = -1;
+  std::string out, err;
+};
+
+// the paper's model sections as an optimize study named `name`, with `section` appended
+std::string OptimizeStudy(const std::string& name, const std::string& section) {
+  std::string text = Read(TDB_SOURCE_DIR "/studies/paper_3000rpm.yaml");
+  text = std::regex_replace(text, std::regex("\n  name: [^\n]*"), "\n  name: " + name);
+  text = std::regex_replace(text, std::regex("\n  kind: simulate"), "\n  kind: optimize");
+  return text + "\n" + section;
+}
+
+const char kSection[] = R"(optimize:
+  scenarios:
+    - {name: drop_3000rpm, set: {rotor.drop_speed: 3000 rpm}}
+  design_variables:
+    - {key: tdb.radial_clearance, lower: 0.2 mm, upper: 0.4 mm, initial: 0.3 mm}
+    - {key: tdb.support.radial_stiffness, lower: 3e8 N/m, upper: 2e9 N/m, scale: log}
+  objective: {terms: [{metric: peak_radial_force_N, weight: 1, reference: 1}], aggregate: max}
+  constraints: [{metric: temperature_rise_K.inner_ring, max: 40}]
+)";
+
+class OptimizeCliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("tdb_optimize_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Outcome Tdb(const std::vector<std::string>& args) {
+    std::string command = "cd " + Quote(dir_.string()) + " && " + Quote(kTdb);
+    for (const std::string& arg : args) command += " " + Quote(arg);
+    command += " 2>" + Quote((dir_ / ".stderr").string());
+    Outcome outcome;
+    FILE* pipe = popen(command.c_str(), "r");
+    if (pipe == nullptr) return outcome;
+    char buffer[4096];
+    for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) outcome.out.append(buffer, n);
+    const int status = pclose(pipe);
+    outcome.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    outcome.err = Read(dir_ / ".stderr");
+    fs::remove(dir_ / ".stderr");
+    return outcome;
+  }
+
+  Outcome RunStudy(const std::string& name, const std::string& yaml, const std::string& output,
+                   const std::string& duration = "0.05") {
+    Write(dir_ / (name + ".yaml"), yaml);
+    return Tdb({"run", name + ".yaml", "-o", output, "--no-report", "--set", "simulation.duration=" + duration});
+  }
+
+  // the data rows of evaluations.csv
+  std::vector<std::string> Rows(const std::string& output) {
+    std::istringstream in(Read(dir_ / output / "evaluations.csv"));
+    std::vector<std::string> rows;
+    std::string line;
+    int n = 0;
+    while (std::getline(in, line))
+      if (n++ >= 2 && !line.empty()) rows.push_back(line);
+    return rows;
+  }
+
+  fs::path dir_;
+};
+
+std::string WithBudget(int evaluations) {
+  return std::string(kSection) + "  optimizer: {algorithm: LN_COBYLA, max_evaluations: " +
+         std::to_string(evaluations) + ", xtol_rel: 1e-3}\n";
+}
+
+TEST_F(OptimizeCliTest, WritesEvaluationsSummaryAndABestStudyThatRepeatsTheOptimum) {
+  const Outcome run = RunStudy("opt", OptimizeStudy("opt", WithBudget(8)), "out");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("peak radial force"));
+  EXPECT_THAT(run.err, HasSubstr("evaluation   0"));
+  for (const char* file : {"study.yaml", "evaluations.csv", "summary.json", "best.yaml"})
+    EXPECT_TRUE(fs::exists(dir_ / "out" / file)) << file;
+
+  const std::string csv = Read(dir_ / "out" / "evaluations.csv");
+  EXPECT_THAT(csv, HasSubstr("# study-hash: "));
+  for (const char* column : {"index [-]", "tdb.radial_clearance [m]", "tdb.support.radial_stiffness [N/m]",
+                             "objective [-]", "feasible [-]", "status [-]", "drop_3000rpm.peak_radial_force_N [N]",
+                             "drop_3000rpm.temperature_rise_K.inner_ring [K]", "drop_3000rpm.whirl_state [-]"})
+    EXPECT_THAT(csv, HasSubstr(column));
+
+  const Json summary = Json::parse(Read(dir_ / "out" / "summary.json"));
+  EXPECT_EQ(summary["kind"], "optimize");
+  EXPECT_EQ(summary["status"], "ok");
+  const Json& o = summary["optimize"];
+  for (const char* key : {"algorithm", "algorithm_note", "termination", "evaluations", "wall_time_s",
+                          "evaluations_per_second", "baseline", "optimum", "improvement_percent", "constraints"})
+    EXPECT_TRUE(o.contains(key)) << key;
+  EXPECT_EQ(static_cast<std::size_t>(o["evaluations"].get<int>()), Rows("out").size());
+  EXPECT_TRUE(o["optimum"]["scenarios"]["drop_3000rpm"]["metrics"].contains("peak_radial_force_N"));
+  EXPECT_TRUE(o["baseline"]["x"].contains("tdb.radial_clearance"));
+  ASSERT_EQ(o["constraints"].size(), 1u);
+  for (const char* key : {"metric", "limit", "value", "margin", "activity"})
+    EXPECT_TRUE(o["constraints"][0].contains(key)) << key;
+  EXPECT_LE(o["optimum"]["objective"].get<double>(), o["baseline"]["objective"].get<double>());
+
+  // best.yaml is a simulate study of the optimum: its peak radial force is the optimum's objective (reference 1)
+  const Outcome best = Tdb({"run", "out/best.yaml", "-o", "best", "--no-report", "--quiet"});
+  ASSERT_EQ(best.status, 0) << best.err;
+  const Json repeat = Json::parse(Read(dir_ / "best" / "summary.json"));
+  EXPECT_EQ(repeat["kind"], "simulate");
+  const double objective = o["optimum"]["objective"].get<double>();
+  EXPECT_NEAR(repeat["metrics"]["peak_radial_force_N"].get<double>(), objective, 1e-6 * objective);
+}
+
+TEST_F(OptimizeCliTest, ARerunReplaysEvaluationsCsvAndNeverSimulatesAPointTwice) {
+  const std::string yaml = OptimizeStudy("resume", WithBudget(5));
+  const Outcome first = RunStudy("resume", yaml, "out");
+  ASSERT_EQ(first.status, 0) << first.err;
+  const std::vector<std::string> rows = Rows("out");
+  ASSERT_EQ(rows.size(), 5u);
+  const Json summary1 = Json::parse(Read(dir_ / "out" / "summary.json"));
+
+  const Outcome again = RunStudy("resume", yaml, "out");
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_THAT(again.out, HasSubstr("replayed 5, computed 0"));
+  EXPECT_EQ(Rows("out"), rows);
+  const Json summary2 = Json::parse(Read(dir_ / "out" / "summary.json"));
+  EXPECT_EQ(summary2["optimize"]["optimum"]["x"], summary1["optimize"]["optimum"]["x"]);
+  EXPECT_EQ(summary2["optimize"]["optimum"]["objective"], summary1["optimize"]["optimum"]["objective"]);
+
+  // a bigger budget continues: the old rows stay, no design appears twice
+  const Outcome more = RunStudy("resume", OptimizeStudy("resume", WithBudget(9)), "out");
+  ASSERT_EQ(more.status, 0) << more.err;
+  const std::vector<std::string> all = Rows("out");
+  ASSERT_GE(all.size(), rows.size());
+  EXPECT_TRUE(std::equal(rows.begin(), rows.end(), all.begin()));
+  std::set<std::string> designs;
+  for (const std::string& row : all) {
+    std::istringstream cells(row);
+    std::string index, x1, x2;
+    std::getline(cells, index, ',');
+    std::getline(cells, x1, ',');
+    std::getline(cells, x2, ',');
+    EXPECT_TRUE(designs.insert(x1 + "," + x2).second) << "simulated twice: " << row;
+  }
+
+  // a changed study refuses to resume
+  const Outcome changed = RunStudy("resume", yaml, "out", "0.06");
+  EXPECT_EQ(changed.status, 2);
+  EXPECT_THAT(changed.err, HasSubstr("study changed"));
+}
+
+TEST_F(OptimizeCliTest, AMissingKeyOrBoundsInTheWrongOrderAreLocatedErrors) {
+  std::string section = kSection;
+  section = std::regex_replace(section, std::regex("tdb\\.radial_clearance"), "tdb.radial_clearence");
+  Outcome bad = RunStudy("badkey", OptimizeStudy("badkey", section), "out");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_TRUE(std::regex_search(bad.err, std::regex("badkey\\.yaml:[0-9]+:[0-9]+: optimize\\.design_variables\\[0\\]\\.key: ")))
+      << bad.err;
+  EXPECT_THAT(bad.err, HasSubstr("did you mean 'tdb.radial_clearance'"));
+
+  section = std::regex_replace(std::string(kSection), std::regex("lower: 0.2 mm, upper: 0.4 mm"),
+                               "lower: 0.4 mm, upper: 0.2 mm");
+  bad = RunStudy("order", OptimizeStudy("order", section), "out");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_TRUE(std::regex_search(bad.err, std::regex("order\\.yaml:[0-9]+:[0-9]+: optimize\\.design_variables\\[0\\]\\.upper: ")))
+      << bad.err;
+  EXPECT_THAT(bad.err, HasSubstr("wrong order"));
+
+  section = std::regex_replace(std::string(kSection), std::regex("metric: peak_radial_force_N"),
+                               "metric: peak_radial_forc_N");
+  bad = RunStudy("metric", OptimizeStudy("metric", section), "out");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_TRUE(std::regex_search(bad.err, std::regex("metric\\.yaml:[0-9]+:[0-9]+: optimize\\.objective\\.terms\\[0\\]\\.metric: ")))
+      << bad.err;
+  EXPECT_THAT(bad.err, HasSubstr("did you mean"));
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "evaluations.csv"));
+}
+
+TEST_F(OptimizeCliTest, TheMonotoneCaseEndsAtTheLowerBound) {
+  const std::string section = R"(optimize:
+  scenarios: [{name: drop, set: {}}]
+  design_variables:
+    - {key: tdb.support.axial_stiffness, lower: 1e8 N/m, upper: 1e10 N/m, initial: 1e9 N/m, scale: log}
+  objective: {terms: [{metric: peak_axial_force_N}]}
+  optimizer: {algorithm: LN_SBPLX, max_evaluations: 20, xtol_rel: 1e-3}
+)";
+  const Outcome run = RunStudy("monotone", OptimizeStudy("monotone", section), "out", "0.03");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const Json o = Json::parse(Read(dir_ / "out" / "summary.json"))["optimize"];
+  const double k = o["optimum"]["x"]["tdb.support.axial_stiffness"].get<double>();
+  EXPECT_NEAR(std::log10(k), 8.0, 0.02) << k;
+  EXPECT_LT(o["optimum"]["objective"].get<double>(), o["baseline"]["objective"].get<double>());
+}
+
+}  // namespace
