@@ -162,10 +162,12 @@ std::string WriteStudy(const Study& study, Mode mode) {
   out += "\n";
   AddLine(&out, "study:", SectionComment("study"));
   AddLine(&out, "  name: " + QuoteYaml(study.name), "the run writes to runs/<name>/ unless -o says otherwise");
+  static const char* kKindMeaning[] = {"simulate: one drop", "sweep: a grid of drops",
+                                       "optimize: the design that minimizes the objective over the scenarios",
+                                       "calibrate: model keys fitted to measured drops"};
   AddLine(&out, std::string("  kind: ") + StudyKindName(study.kind),
-          study.kind == StudyKind::kSweep
-              ? "[simulate | sweep | optimize | calibrate] what the study does; sweep: a grid of drops"
-              : "[simulate | sweep | optimize | calibrate] what the study does; simulate: one drop");
+          std::string("[simulate | sweep | optimize | calibrate] what the study does; ") +
+              kKindMeaning[static_cast<int>(study.kind)]);
   AddLine(&out, "  description: " + QuoteYaml(study.description), "free text");
 
   const StudyParameters values =

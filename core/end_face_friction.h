@@ -63,12 +63,31 @@ struct EndFaceFriction {
   double power = 0;
 };
 
+// The Jacobian of EvaluateEndFaceFriction in its slip arguments U = (U_x, U_y) and dw, with the value itself.
+// Analytic (the closed forms and the band correction differentiated term by term, the tensor rule node by node);
+// it is minus the Hessian of the dissipation, so symmetric (force_by_spin = torque_by_slip^T) and negative
+// semidefinite. At dw = 0 the torque's slope is that of the linearized slip, at U = 0 the force's is isotropic.
+struct EndFaceFrictionDerivatives {
+  EndFaceFriction value;  // = EvaluateEndFaceFriction(...) with the same arguments
+  Eigen::Matrix2d force_by_slip = Eigen::Matrix2d::Zero();         // [N s/m] d force_on_rotor / d U
+  Eigen::Vector2d force_by_spin = Eigen::Vector2d::Zero();         // [N s] d force_on_rotor / d dw
+  Eigen::RowVector2d torque_by_slip = Eigen::RowVector2d::Zero();  // [N s] d torque_on_rotor / d U
+  double torque_by_spin = 0;                                       // [N m s] d torque_on_rotor / d dw
+};
+
 // normal_force F_a [N] >= 0, mu [-], U [m/s], spin_slip dw [rad/s], regularization half-width v_eps [m/s].
 // With in_plane == false the force is zero and the torque is the closed form -T_a SmoothSign(dw R_m, v_eps)
 // at the mean radius R_m = (R_1 + R_2)/2 (the paper's own model of the end face).
 EndFaceFriction EvaluateEndFaceFriction(const EndFaceQuadrature& quadrature, double normal_force, double mu,
                                         const Eigen::Vector2d& translational_slip, double spin_slip,
                                         double regularization_velocity, bool in_plane);
+
+// The value and its derivatives in (U, dw) (same arguments; cost ~1.3-1.6 EvaluateEndFaceFriction calls).
+EndFaceFrictionDerivatives EvaluateEndFaceFrictionDerivatives(const EndFaceQuadrature& quadrature,
+                                                              double normal_force, double mu,
+                                                              const Eigen::Vector2d& translational_slip,
+                                                              double spin_slip, double regularization_velocity,
+                                                              bool in_plane);
 
 // The paper's closed-form end-face torque magnitude T_a [N*m].
 double EndFaceSpinTorque(double normal_force, double mu, double r1, double r2);

@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
@@ -117,6 +119,110 @@ double Error(const EndFaceFriction& f, const Reference& ref) {
 
 Eigen::Vector2d Polar(double magnitude, double angle) {
   return magnitude * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+}
+
+// A second, sharper reference for the states where the band straddles an edge: in the housing frame the
+// integrand is smooth on either side of the band circle |p - c| = eps (a polynomial inside, where the slip
+// direction's vortex at c does not matter, and Coulomb outside, where |p - c| >= eps), so each ray's r-integral is
+// split where it crosses that circle, and the phi panels are graded toward the angles where the splits are not
+// smooth: the band circle's tangent rays (if the tangent point is in the annulus) and its crossings of the edges.
+// Good to ~1e-12 (order 16, 20 levels; 3e-10 for eps = 1 mm).
+Reference SplitReference(const Eigen::Vector2d& u, double dw, int order = 16, int levels = 20) {
+  std::vector<double> x, w;
+  GaussLegendreUnit(order, &x, &w);
+  const double cx = -u.y() / dw, cy = u.x() / dw, d = std::hypot(cx, cy), phi_c = std::atan2(cy, cx);
+  const double eps = kV / std::abs(dw);
+  std::vector<double> cuts = {0.0, kPi};  // angles from the slip centre's direction, mirrored
+  if (d > eps) {
+    const double tangent = std::sqrt(d * d - eps * eps);
+    if (tangent > kR1 && tangent < kR2) cuts.push_back(std::asin(eps / d));
+  }
+  for (double r : {kR1, kR2}) {
+    const double c = (r * r + d * d - eps * eps) / (2 * r * d);
+    if (std::abs(c) < 1) cuts.push_back(std::acos(c));
+  }
+  std::sort(cuts.begin(), cuts.end());
+  std::vector<double> edges;
+  for (size_t i = 0; i + 1 < cuts.size(); ++i) {
+    const double a = cuts[i], b = cuts[i + 1], m = 0.5 * (a + b);
+    if (b <= a) continue;
+    edges.push_back(a);
+    for (int k = levels; k >= 1; --k) edges.push_back(a + (m - a) * std::pow(0.5, k));
+    edges.push_back(m);
+    for (int k = 1; k <= levels; ++k) edges.push_back(b - (b - m) * std::pow(0.5, k));
+  }
+  edges.push_back(kPi);
+  const double mu_p = kMu * kLoad / kArea;
+  Reference ref;
+  for (int mirror : {1, -1}) {
+    for (size_t i = 0; i + 1 < edges.size(); ++i) {
+      for (int ii = 0; ii < order; ++ii) {
+        const double rel = 0.5 * (edges[i] + edges[i + 1]) + 0.5 * (edges[i + 1] - edges[i]) * x[ii];
+        const double w_phi = 0.5 * (edges[i + 1] - edges[i]) * w[ii];
+        // |r e_phi - c| = eps: r^2 - 2 r d cos(rel) + d^2 - eps^2 = 0
+        std::vector<double> splits = {kR1, kR2};
+        const double beta = d * std::cos(rel), disc = beta * beta - (d * d - eps * eps);
+        if (disc > 0) {
+          for (double r : {beta - std::sqrt(disc), beta + std::sqrt(disc)})
+            if (r > kR1 && r < kR2) splits.push_back(r);
+        }
+        std::sort(splits.begin(), splits.end());
+        const double phi = phi_c + mirror * rel, c = std::cos(phi), s = std::sin(phi);
+        for (size_t k = 0; k + 1 < splits.size(); ++k) {
+          for (int jj = 0; jj < order; ++jj) {
+            const double r = 0.5 * (splits[k] + splits[k + 1]) + 0.5 * (splits[k + 1] - splits[k]) * x[jj];
+            const double area = 0.5 * (splits[k + 1] - splits[k]) * w[jj] * r * w_phi;
+            const Eigen::Vector2d slip = u + dw * r * Eigen::Vector2d(-s, c);
+            const double speed = slip.norm();
+            const double g = speed > 0 ? SmoothSign(speed, kV) / speed : 1.5 / kV;
+            const Eigen::Vector2d df = -mu_p * g * slip * area;
+            ref.force += df;
+            ref.torque += r * (c * df.y() - s * df.x());
+            ref.dissipation += mu_p * g * speed * speed * area;
+          }
+        }
+      }
+    }
+  }
+  return ref;
+}
+
+// the band straddles an edge of the annulus (and no other branch of end_face_friction.cc applies)
+bool Straddles(double u, double dw) {
+  const double w = std::abs(dw);
+  if (u + w * kR2 <= kV || (u >= w * 2000 * kR2 && kV > u - w * kR2)) return false;  // tensor rule
+  if (u - kV >= w * kR1 && u + kV <= w * kR2) return false;                           // band inside
+  return !(u + kV <= w * kR1 || u - kV >= w * kR2);                                   // else band outside
+}
+
+// the Jacobian of (F_x, F_y, T/R_m) in (U_x, U_y, dw R_m) [N s/m], analytic and by central differences
+Eigen::Matrix3d Jacobian(const EndFaceFrictionDerivatives& f) {
+  const double r_m = 0.5 * (kR1 + kR2);
+  Eigen::Matrix3d j;
+  j.block<2, 2>(0, 0) = f.force_by_slip;
+  j.block<2, 1>(0, 2) = f.force_by_spin / r_m;
+  j.block<1, 2>(2, 0) = f.torque_by_slip / r_m;
+  j(2, 2) = f.torque_by_spin / (r_m * r_m);
+  return j;
+}
+
+Eigen::Matrix3d CentralDifferences(const Eigen::Vector2d& u, double dw, bool in_plane = true) {
+  const double r_m = 0.5 * (kR1 + kR2);
+  auto value = [&](const Eigen::Vector2d& slip, double spin) {
+    const EndFaceFriction f = Evaluate(slip, spin, in_plane);
+    return Eigen::Vector3d(f.force_on_rotor.x(), f.force_on_rotor.y(), f.torque_on_rotor / r_m);
+  };
+  const double hu = 1e-6 * std::max(u.norm(), kV), hw = 1e-6 * std::max(std::abs(dw), kV / kR2);
+  Eigen::Matrix3d j;
+  j.col(0) = (value(u + Eigen::Vector2d(hu, 0), dw) - value(u - Eigen::Vector2d(hu, 0), dw)) / (2 * hu);
+  j.col(1) = (value(u + Eigen::Vector2d(0, hu), dw) - value(u - Eigen::Vector2d(0, hu), dw)) / (2 * hu);
+  j.col(2) = (value(u, dw + hw) - value(u, dw - hw)) / (2 * hw) / r_m;
+  return j;
+}
+
+EndFaceFrictionDerivatives EvaluateDerivatives(const Eigen::Vector2d& u, double dw, bool in_plane = true) {
+  static const EndFaceQuadrature quadrature = EndFaceQuadrature::Default(kR1, kR2);
+  return EvaluateEndFaceFrictionDerivatives(quadrature, kLoad, kMu, u, dw, kV, in_plane);
 }
 
 // ---- the quadrature -------------------------------------------------------------------------------------
@@ -256,12 +362,17 @@ const SlipState kStates[] = {
     {"stick, all in band", 3e-4, 2e-3},        {"stick, band edge in annulus", 5e-4, 5e-3, 3e-8},
     {"band straddles R1 (eps=1mm)", 0.0955, 1.0}, {"band straddles R2 (eps=1mm)", 0.1045, 1.0},
     {"band over both edges (eps=20mm)", 0.005, 0.05, 3e-8}, {"tiny U=2e-3 dw=0.01", 2e-3, 0.01, 3e-8},
-    {"far, band edge crossing (d=1m)", 1e-3, 1e-3, 3e-8}};
+    {"far, band edge crossing (d=1m)", 1e-3, 1e-3, 3e-8},
+    // the simulator's near-stick whirl (d = 97 mm, eps = 29 mm over both edges) and the slip centre just outside
+    // an edge: the band's edge is a curve across the annulus, so the reference is good to ~2e-9 here (the split
+    // reference below puts this code's error at <= 3e-13)
+    {"near-stick whirl (d=97mm, eps=29mm)", 0.0034, 0.035, 5e-9}, {"centre 2mm out of R2 (eps=5mm)", 0.0214, 0.2},
+    {"centre 2mm into the hole (eps=5mm)", 0.0186, 0.2}};
 
 TEST(EndFaceFriction, MatchesBruteForceInEverySlipRegime) {
   // errors in units of mu F_a (force) and mu F_a R_m (torque); measured <= 1.4e-12 in the hard cases (slip
-  // centre in or near the annulus), where a tensor rule of the same cost is wrong by 1e-2, and <= 1e-10
-  // where the band straddles an edge
+  // centre in or near the annulus), where a tensor rule of the same cost is wrong by 1e-2; where the band
+  // straddles an edge see MatchesTheSplitReferenceWhereTheBandStraddlesAnEdge
   // (U turned and dw's sign alternated from state to state: the reference works in the housing frame)
   int index = 0;
   for (const SlipState& s : kStates) {
@@ -269,6 +380,60 @@ TEST(EndFaceFriction, MatchesBruteForceInEverySlipRegime) {
     const double dw = index++ % 2 ? -s.dw : s.dw;
     const Reference ref = BruteForce(u, dw, 16, 30);
     EXPECT_LT(Error(Evaluate(u, dw), ref), s.tolerance) << s.name;
+  }
+}
+
+TEST(EndFaceFriction, MatchesTheSplitReferenceWhereTheBandStraddlesAnEdge) {
+  // the band's edge crossing R_1 only, R_2 only, both, with the slip centre in the annulus, in the hole, just
+  // outside, in the simulator's near-stick whirl, and nearly or wholly enclosing an edge circle: required 1e-7
+  // (the band is a numerical device), measured <= 4.1e-9 over 3000 random straddling states (<= 3e-13 in the
+  // near-stick whirl; the worst are long arcs with the slip centre ~R_1/2 from an edge)
+  struct Straddle {
+    const char* name;
+    double u, dw;
+  };
+  const Straddle states[] = {{"near-stick whirl d=97.1mm eps=28.6mm", 0.0034, 0.035},
+                             {"near-stick whirl d=97.1mm eps=29.4mm", 0.0033, 0.034},
+                             {"only R1, d=95.5mm eps=1mm", 0.0955, 1.0},
+                             {"only R1, d=96mm eps=3mm", 0.032, 1.0 / 3},
+                             {"only R2, d=104.5mm eps=1mm", 0.1045, 1.0},
+                             {"only R2, d=103mm eps=4mm", 0.02575, 0.25},
+                             {"both, d=100mm eps=20mm", 0.005, 0.05},
+                             {"centre 2mm out of R2, eps=5mm", 0.0214, 0.2},
+                             {"centre 2mm into the hole, eps=5mm", 0.0186, 0.2},
+                             {"centre 5mm out of R2, eps=20mm (both)", 0.0055, 0.05},
+                             {"centre 5mm into the hole, eps=12mm (both)", 0.0075, 1.0 / 12},
+                             {"R1 wholly in the band, R2 crossed near its far side", 1e-3 * 0.1085 / 0.2111,
+                              1e-3 / 0.2111},
+                             {"the band nearly encloses R2", 1e-3 * 0.1 / 0.2049, 1e-3 / 0.2049},
+                             {"slip centre near the ring centre, R1 enclosed", 1e-3 * 0.002 / 0.1, 1e-3 / 0.1},
+                             {"stick, band edge in the annulus", 5e-4, 5e-3},
+                             {"far, d=1m", 1e-3, 1e-3}};
+  int index = 0;
+  for (const Straddle& s : states) {
+    const Eigen::Vector2d u = Polar(s.u, 0.7 * index);
+    const double dw = index++ % 2 ? -s.dw : s.dw;
+    ASSERT_TRUE(Straddles(s.u, s.dw)) << s.name;
+    const Reference ref = SplitReference(u, dw, 24, 30);
+    const EndFaceFriction f = Evaluate(u, dw);
+    EXPECT_LT(Error(f, ref), 1e-8) << s.name;
+    EXPECT_LE(f.power, 0.0) << s.name;
+    EXPECT_NEAR(-f.power, ref.dissipation, 1e-8 * ref.dissipation) << s.name;
+  }
+  // and random straddling states
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0, 1);
+  int count = 0;
+  while (count < 150) {
+    const double d = unit(rng) < 0.7 ? 0.3 * unit(rng) : std::pow(10.0, -4 + 4 * unit(rng));
+    const double low = std::max(std::min(std::abs(kR1 - d), std::abs(kR2 - d)), 1e-6), high = d + kR2;
+    const double eps = low * std::pow(high / low, unit(rng)), w = kV / eps;
+    if (!Straddles(d * w, w)) continue;
+    ++count;
+    const Eigen::Vector2d u = Polar(d * w, 6.283 * unit(rng));
+    const EndFaceFriction f = Evaluate(u, w);
+    EXPECT_LT(Error(f, SplitReference(u, w)), 1e-8) << "d = " << d << ", eps = " << eps;
+    EXPECT_LE(f.power, 0.0);
   }
 }
 
@@ -331,6 +496,151 @@ TEST(EndFaceFriction, IsContinuousWhereTheMethodChanges) {
   EXPECT_LT(jump(10 * kR2 / std::sqrt(0.1), 10), 1e-12) << "series / AGM outside";
   const double far = kV / (2000 * kR2 + 0.5 * kR2);  // band edge across the annulus, slip centre at 2000 R2
   EXPECT_LT(jump(2000 * kR2 * far, far), 1e-9) << "closed form / tensor rule beyond 2000 R2";
+  // the same for wider bands (eps = 29 mm is the simulator's near-stick whirl), and the whole annulus entering
+  // the band with the slip centre near the ring centre, between the edges and beyond (all measured <= 1e-13)
+  for (double wide : {5e-3, 0.0286, 0.06}) {
+    const double spin = kV / wide;
+    EXPECT_LT(jump(spin * (kR1 + wide), spin), 1e-9) << "band touches R1 from inside, eps = " << wide;
+    if (wide < kR1) {
+      EXPECT_LT(jump(spin * (kR1 - wide), spin), 1e-9) << "band touches R1 from the hole, eps = " << wide;
+    }
+    if (wide < kR2) {
+      EXPECT_LT(jump(spin * (kR2 - wide), spin), 1e-9) << "band touches R2 from inside, eps = " << wide;
+    }
+    EXPECT_LT(jump(spin * (kR2 + wide), spin), 1e-9) << "band touches R2 from outside, eps = " << wide;
+  }
+  for (double spin : {0.0095, 0.006, 0.001}) {
+    EXPECT_LT(jump(kV - spin * kR2, spin), 1e-9) << "whole annulus in the band, dw = " << spin;
+  }
+  // inside the straddling branch: an edge circle wholly entering the band (eps = R + d), and the method's own
+  // blends (subtraction at |Delta|/(b u0) = 1, 2; arc/disk forms at tau0 = 0.4, 0.6; one/two panels at 0.25;
+  // the band-edge constant at d = 10, 30 R2), all C2 or continuous by construction
+  for (double d : {0.01, 0.05, 0.0975, 0.15}) {
+    const double spin = kV / (kR1 + d);
+    EXPECT_LT(jump(spin * d, spin), 1e-9) << "R1 circle enters the band, d = " << d;
+  }
+  for (double d : {10 * kR2, 30 * kR2}) {
+    const double spin = kV / (d + 0.5 * (kR1 + kR2));  // the band's edge through the annulus
+    EXPECT_LT(jump(spin * d, spin), 1e-9) << "band-edge constant blend, d = " << d;
+  }
+}
+
+TEST(EndFaceFriction, IsSmoothAcrossTheStraddlingRegime) {
+  // sweeping |U| through the near-stick whirl (the band over both edges, then over R2 only, then clear of the
+  // annulus): the third differences of a C2 function on a fine grid are O(h^3); a jump of the size of the
+  // method's error (~1e-9) would stand out as a spike
+  const double dw = 0.035, eps = kV / dw;
+  const double lo = dw * (kR1 - eps) * 1.01, hi = dw * (kR2 + eps) * 0.99;
+  const int n = 4000;
+  std::vector<double> torque(n), force(n);
+  for (int i = 0; i < n; ++i) {
+    const EndFaceFriction f = Evaluate(Eigen::Vector2d(lo + (hi - lo) * i / (n - 1), 0), dw);
+    torque[i] = f.torque_on_rotor / kTorqueScale;
+    force[i] = f.force_on_rotor.x() / kForceScale;
+  }
+  double worst = 0;
+  for (int i = 0; i + 3 < n; ++i) {
+    worst = std::max(worst, std::abs(torque[i + 3] - 3 * torque[i + 2] + 3 * torque[i + 1] - torque[i]));
+    worst = std::max(worst, std::abs(force[i + 3] - 3 * force[i + 2] + 3 * force[i + 1] - force[i]));
+  }
+  EXPECT_LT(worst, 1e-10);
+}
+
+// ---- the derivatives ------------------------------------------------------------------------------------
+
+TEST(EndFaceFrictionDerivatives, MatchCentralDifferencesInEveryRegime) {
+  // relative (Frobenius) error of the 3x3 Jacobian in (U_x, U_y, dw R_m) against central differences with
+  // relative steps 1e-6 (their own error ~1e-8..1e-6): measured <= 3e-7; the Newton iteration needs ~1e-4
+  auto check = [](const Eigen::Vector2d& u, double dw, const std::string& name, double tolerance = 1e-5) {
+    const EndFaceFrictionDerivatives f = EvaluateDerivatives(u, dw);
+    const Eigen::Matrix3d j = Jacobian(f), fd = CentralDifferences(u, dw);
+    EXPECT_LT((j - fd).norm(), tolerance * fd.norm()) << name << " " << u.transpose() << " " << dw;
+    // minus the Hessian of the dissipation: symmetric, negative semidefinite
+    EXPECT_LT((j - j.transpose()).norm(), 1e-7 * j.norm()) << name;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> symmetric(0.5 * (j + j.transpose()));
+    const double top = symmetric.eigenvalues().maxCoeff();
+    EXPECT_LT(top, 1e-12 * j.norm()) << name;
+    // and the value is EvaluateEndFaceFriction's
+    const EndFaceFriction value = Evaluate(u, dw);
+    EXPECT_EQ(f.value.force_on_rotor, value.force_on_rotor) << name;
+    EXPECT_EQ(f.value.torque_on_rotor, value.torque_on_rotor) << name;
+    EXPECT_EQ(f.value.power, value.power) << name;
+  };
+  int index = 0;
+  for (const SlipState& s : kStates) {
+    check(Polar(s.u, 0.9 * index), index % 2 ? -s.dw : s.dw, s.name);
+    ++index;
+  }
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (int i = 0; i < 300; ++i) {
+    // half near the annulus (all the branches of the band), half anywhere
+    double u, dw;
+    if (i % 2 == 0) {
+      const double d = 0.3 * unit(rng), eps = std::pow(10.0, -3.5 + 3.5 * unit(rng));
+      dw = kV / eps, u = d * dw;
+    } else {
+      u = std::pow(10.0, -6 + 6 * unit(rng)), dw = std::pow(10.0, -5 + 7 * unit(rng));
+    }
+    check(Polar(u, 6.283 * unit(rng)), unit(rng) < 0.5 ? -dw : dw, "random");
+  }
+}
+
+TEST(EndFaceFrictionDerivatives, SpecialPointsAndThePapersModel) {
+  const double t_a = EndFaceSpinTorque(kLoad, kMu, kR1, kR2), r_m = 0.5 * (kR1 + kR2);
+  // no slip: -mu F_a 1.5/v_eps in U, -mu F_a (R_1^2 + R_2^2)/4 3/v_eps in dw
+  const EndFaceFrictionDerivatives zero = EvaluateDerivatives(Eigen::Vector2d::Zero(), 0.0);
+  EXPECT_NEAR((zero.force_by_slip + kForceScale * 1.5 / kV * Eigen::Matrix2d::Identity()).norm(), 0,
+              1e-9 * kForceScale / kV);
+  EXPECT_NEAR(zero.torque_by_spin, -kForceScale * 0.75 * (kR1 * kR1 + kR2 * kR2) / kV, 1e-9 * kForceScale / kV);
+  EXPECT_EQ(zero.force_by_spin.norm() + zero.torque_by_slip.norm(), 0.0);
+  // pure translation (dw = 0), pure spin (U = 0, the band inside and outside R_1) and their neighbourhoods
+  for (double u : {0.2, 0.5 * kV, 2 * kV}) {
+    const Eigen::Vector2d slip = Polar(u, 0.4);
+    const Eigen::Matrix3d fd = CentralDifferences(slip, 0.0);
+    EXPECT_LT((Jacobian(EvaluateDerivatives(slip, 0.0)) - fd).norm(), 1e-5 * fd.norm()) << "dw = 0, |U| = " << u;
+  }
+  for (double dw : {300.0, 0.011, 0.0099, 0.005, -2.0}) {
+    const Eigen::Matrix3d fd = CentralDifferences(Eigen::Vector2d::Zero(), dw);
+    EXPECT_LT((Jacobian(EvaluateDerivatives(Eigen::Vector2d::Zero(), dw)) - fd).norm(), 1e-5 * fd.norm())
+        << "U = 0, dw = " << dw;
+  }
+  // the paper's model: only the torque, through the smooth sign at R_m
+  for (double dw : {50.0, 0.005, -0.003}) {
+    const EndFaceFrictionDerivatives f = EvaluateDerivatives(Polar(0.3, 1.0), dw, false);
+    EXPECT_EQ(f.force_by_slip.norm() + f.force_by_spin.norm() + f.torque_by_slip.norm(), 0.0);
+    EXPECT_NEAR(f.torque_by_spin, -t_a * r_m * SmoothSignDerivative(dw * r_m, kV), 1e-12 * t_a * r_m / kV);
+  }
+  // no load or no friction: nothing
+  static const EndFaceQuadrature quadrature = EndFaceQuadrature::Default(kR1, kR2);
+  const EndFaceFrictionDerivatives none =
+      EvaluateEndFaceFrictionDerivatives(quadrature, 0.0, kMu, Polar(0.3, 1), 10, kV, true);
+  EXPECT_EQ(none.force_by_slip.norm() + none.torque_by_spin, 0.0);
+}
+
+TEST(EndFaceFrictionDerivatives, AreContinuousWhereTheMethodChanges) {
+  // the same switches as IsContinuousWhereTheMethodChanges, for the Jacobian (relative to its norm)
+  auto jump = [](double u, double dw) {
+    const Eigen::Matrix3d a = Jacobian(EvaluateDerivatives(Eigen::Vector2d(u * (1 - 1e-12), 0), dw));
+    const Eigen::Matrix3d b = Jacobian(EvaluateDerivatives(Eigen::Vector2d(u * (1 + 1e-12), 0), dw));
+    return (a - b).norm() / a.norm();
+  };
+  for (double spin : {0.004, 0.0095, 0.001}) {
+    EXPECT_LT(jump(kV - spin * kR2, spin), 1e-8) << "whole annulus in the band, dw = " << spin;
+  }
+  for (double wide : {1e-3, 0.0286}) {
+    const double spin = kV / wide;
+    EXPECT_LT(jump(spin * (kR1 + wide), spin), 1e-8) << "band touches R1 from inside, eps = " << wide;
+    EXPECT_LT(jump(spin * (kR1 - wide), spin), 1e-8) << "band touches R1 from the hole, eps = " << wide;
+    EXPECT_LT(jump(spin * (kR2 - wide), spin), 1e-8) << "band touches R2 from inside, eps = " << wide;
+    EXPECT_LT(jump(spin * (kR2 + wide), spin), 1e-8) << "band touches R2 from outside, eps = " << wide;
+  }
+  EXPECT_LT(jump(10 * std::sqrt(0.1) * kR1, 10), 1e-10) << "series / AGM at k^2 = 0.1";
+  EXPECT_LT(jump(10 * kR2 / std::sqrt(0.1), 10), 1e-10) << "series / AGM outside";
+  // beyond 2000 R2 the tensor rule's derivatives are good to ~1e-5 only (the band's edge, a kink of ds/dw, crosses
+  // the annulus): measured 5.6e-6, ample for Newton's method
+  const double far = kV / (2000 * kR2 + 0.5 * kR2);
+  EXPECT_LT(jump(2000 * kR2 * far, far), 2e-5) << "closed form / tensor rule beyond 2000 R2";
 }
 
 TEST(EndFaceFriction, TinySlipsStayFinite) {
