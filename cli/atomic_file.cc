@@ -36,12 +36,13 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view con
     data += written;
     left -= static_cast<std::size_t>(written);
   }
-  // on disk before the rename, so that a crash leaves the old file or the new one, never an empty one
-  const int synced = ::fsync(fd) == 0 ? 0 : errno;
-  const int closed = ::close(fd) == 0 ? 0 : errno;
-  if (synced != 0 || closed != 0) {
+  // complete in the file before the rename: a killed run leaves the old file or the new one, never a part.
+  // No fsync: the contract is about killed runs, and a sweep writes ~80 files, where an fsync each cost more
+  // than the simulations (a power cut may still leave a file empty; rerunning the study recomputes it).
+  if (::close(fd) != 0) {
+    const int error = errno;
     ::unlink(temporary.c_str());
-    Fail(path, "cannot write", synced != 0 ? synced : closed);
+    Fail(path, "cannot write", error);
   }
   if (::rename(temporary.c_str(), path.c_str()) != 0) {
     const int error = errno;

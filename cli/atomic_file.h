@@ -1,5 +1,5 @@
 // Writing result files so that a killed run never leaves a half-written one (INTERFACE.md): the content goes
-// to a temporary file in the same folder, is flushed to disk, and is then renamed over the target, which POSIX
+// to a temporary file in the same folder, which is then renamed over the target, which POSIX
 // makes atomic.
 #ifndef TDB_CLI_ATOMIC_FILE_H_
 #define TDB_CLI_ATOMIC_FILE_H_
