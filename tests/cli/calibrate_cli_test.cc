@@ -15,6 +15,8 @@
 #include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "tests/cli/cli_test_support.h"
 #include <nlohmann/json.hpp>
 
 #include "calibration/synthetic_data.h"
@@ -23,31 +25,19 @@
 namespace {
 
 namespace fs = std::filesystem;
+using tdb_test::kTdb;
+using tdb_test::Outcome;
+using tdb_test::Quote;
+using tdb_test::Read;
+using tdb_test::RunTdb;
+using tdb_test::Write;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-const std::string kTdb = TDB_BINARY_DIR "/bin/tdb";
 
-std::string Read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
-void Write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
-std::string Quote(const std::string& argument) {
-  std::string quoted = "'";
-  for (char c : argument) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
 
-struct Outcome {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
 
 // the study of the tests: one drop at the default model (the truth: contact.kappa 0.1 s/m,
 // tdb.support.axial_stiffness 1e9 N/m), z and axial_force over 40 ms
@@ -77,21 +67,7 @@ class CalibrateCli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  Outcome Tdb(const std::vector<std::string>& args) {
-    std::string command = "cd " + Quote(dir_.string()) + " && " + Quote(kTdb);
-    for (const std::string& arg : args) command += " " + Quote(arg);
-    command += " 2>" + Quote((dir_ / ".stderr").string());
-    Outcome outcome;
-    FILE* pipe = popen(command.c_str(), "r");
-    if (pipe == nullptr) return outcome;
-    char buffer[4096];
-    for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) outcome.out.append(buffer, n);
-    const int status = pclose(pipe);
-    outcome.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    outcome.err = Read(dir_ / ".stderr");
-    fs::remove(dir_ / ".stderr");
-    return outcome;
-  }
+  Outcome Tdb(const std::vector<std::string>& args) { return RunTdb(dir_, args); }
 
   // `tdb check s.yaml` with drop.csv = `csv`
   Outcome CheckWithCsv(const std::string& csv, const std::string& study = Study()) {

@@ -14,35 +14,23 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
 #include <nlohmann/json.hpp>
+
+#include "tests/cli/cli_test_support.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+using tdb_test::kTdb;
+using tdb_test::Outcome;
+using tdb_test::Quote;
+using tdb_test::Read;
+using tdb_test::RunTdb;
+using tdb_test::Write;
 using Json = nlohmann::json;
 using ::testing::HasSubstr;
 
-const std::string kTdb = TDB_BINARY_DIR "/bin/tdb";
-
-std::string Read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void Write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
-
-std::string Quote(const std::string& text) {
-  std::string quoted = "'";
-  for (const char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
-struct Outcome {
-  int status = -1;
-  std::string out, err;
-};
 
 // the paper's model sections as an optimize study named `name`, with `section` appended
 std::string OptimizeStudy(const std::string& name, const std::string& section) {
@@ -72,21 +60,7 @@ class OptimizeCliTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  Outcome Tdb(const std::vector<std::string>& args) {
-    std::string command = "cd " + Quote(dir_.string()) + " && " + Quote(kTdb);
-    for (const std::string& arg : args) command += " " + Quote(arg);
-    command += " 2>" + Quote((dir_ / ".stderr").string());
-    Outcome outcome;
-    FILE* pipe = popen(command.c_str(), "r");
-    if (pipe == nullptr) return outcome;
-    char buffer[4096];
-    for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) outcome.out.append(buffer, n);
-    const int status = pclose(pipe);
-    outcome.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    outcome.err = Read(dir_ / ".stderr");
-    fs::remove(dir_ / ".stderr");
-    return outcome;
-  }
+  Outcome Tdb(const std::vector<std::string>& args) { return RunTdb(dir_, args); }
 
   Outcome RunStudy(const std::string& name, const std::string& yaml, const std::string& output,
                    const std::string& duration = "0.05") {

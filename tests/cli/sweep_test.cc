@@ -21,6 +21,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "tests/cli/cli_test_support.h"
 #include <nlohmann/json.hpp>
 
 #include "cli/bench.h"
@@ -35,25 +37,18 @@ namespace tdb::cli {
 namespace {
 
 namespace fs = std::filesystem;
+using tdb_test::kTdb;
+using tdb_test::Outcome;
+using tdb_test::Quote;
+using tdb_test::Read;
+using tdb_test::RunTdb;
+using tdb_test::Write;
 using Json = nlohmann::json;
 using ::testing::HasSubstr;
 
-const std::string kTdb = TDB_BINARY_DIR "/bin/tdb";
 
-std::string Read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
-void Write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
-std::string Quote(const std::string& argument) {
-  std::string quoted = "'";
-  for (char c : argument) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
 
 // a JSON document with every wall_time_s set to null
 Json WithoutWallTime(Json json) {
@@ -67,11 +62,6 @@ Json WithoutWallTime(Json json) {
 
 Json ReadJson(const fs::path& path) { return Json::parse(Read(path)); }
 
-struct Outcome {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
 
 // "(3 computed, 1 reused)" of the first line a sweep prints
 struct Counts {
@@ -94,21 +84,7 @@ class Sweep : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  Outcome Tdb(const std::vector<std::string>& args) {
-    std::string command = "cd " + Quote(dir_.string()) + " && " + Quote(kTdb);
-    for (const std::string& arg : args) command += " " + Quote(arg);
-    command += " 2>" + Quote((dir_ / ".stderr").string());
-    Outcome outcome;
-    FILE* pipe = popen(command.c_str(), "r");
-    if (pipe == nullptr) return outcome;
-    char buffer[4096];
-    for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) outcome.out.append(buffer, n);
-    const int status = pclose(pipe);
-    outcome.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    outcome.err = Read(dir_ / ".stderr");
-    fs::remove(dir_ / ".stderr");
-    return outcome;
-  }
+  Outcome Tdb(const std::vector<std::string>& args) { return RunTdb(dir_, args); }
 
   // writes `yaml` as NAME.yaml and runs it into `output`
   Outcome RunStudy(const std::string& name, const std::string& yaml, const std::string& output,

@@ -12,38 +12,27 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "tests/cli/cli_test_support.h"
 #include <nlohmann/json.hpp>
 
 namespace {
 
 namespace fs = std::filesystem;
+using tdb_test::kTdb;
+using tdb_test::Outcome;
+using tdb_test::Quote;
+using tdb_test::Read;
+using tdb_test::RunTdb;
+using tdb_test::Write;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-const std::string kTdb = TDB_BINARY_DIR "/bin/tdb";
 const fs::path kStudies = fs::path(TDB_SOURCE_DIR) / "studies";
 
-std::string Read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
-void Write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
-// shell-quoted, so that arguments with spaces ("0.3 mm") arrive as one argument
-std::string Quote(const std::string& argument) {
-  std::string quoted = "'";
-  for (char c : argument) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
 
-struct Outcome {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
 
 class TdbCommand : public ::testing::Test {
  protected:
@@ -54,22 +43,7 @@ class TdbCommand : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  // runs `tdb ARGS...` in the temporary folder
-  Outcome Tdb(const std::vector<std::string>& args) {
-    std::string command = "cd " + Quote(dir_.string()) + " && " + Quote(kTdb);
-    for (const std::string& arg : args) command += " " + Quote(arg);
-    command += " 2>" + Quote((dir_ / ".stderr").string());
-    Outcome outcome;
-    FILE* pipe = popen(command.c_str(), "r");
-    if (pipe == nullptr) return outcome;
-    char buffer[4096];
-    for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) outcome.out.append(buffer, n);
-    const int status = pclose(pipe);
-    outcome.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    outcome.err = Read(dir_ / ".stderr");
-    fs::remove(dir_ / ".stderr");
-    return outcome;
-  }
+  Outcome Tdb(const std::vector<std::string>& args) { return RunTdb(dir_, args); }
 
   // writes `yaml` as s.yaml and checks it
   Outcome Check(const std::string& yaml, std::vector<std::string> sets = {}) {

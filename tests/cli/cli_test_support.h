@@ -1,0 +1,62 @@
+// What the CLI tests share: reading and writing files, and running the built `tdb` in a folder with its
+// exit status, stdout and stderr.
+#ifndef TDB_TESTS_CLI_CLI_TEST_SUPPORT_H_
+#define TDB_TESTS_CLI_CLI_TEST_SUPPORT_H_
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace tdb_test {
+
+inline const std::string kTdb = TDB_BINARY_DIR "/bin/tdb";
+
+inline std::string Read(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+inline void Write(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+// shell-quoted, so that arguments with spaces ("0.3 mm") arrive as one argument
+inline std::string Quote(const std::string& argument) {
+  std::string quoted = "'";
+  for (char c : argument) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+struct Outcome {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+// runs `tdb ARGS...` in `folder`
+inline Outcome RunTdb(const std::filesystem::path& folder, const std::vector<std::string>& args) {
+  std::string command = "cd " + Quote(folder.string()) + " && " + Quote(kTdb);
+  for (const std::string& arg : args) command += " " + Quote(arg);
+  command += " 2>" + Quote((folder / ".stderr").string());
+  Outcome outcome;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return outcome;
+  char buffer[4096];
+  for (std::size_t n; (n = fread(buffer, 1, sizeof buffer, pipe)) > 0;) outcome.out.append(buffer, n);
+  const int status = pclose(pipe);
+  outcome.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  outcome.err = Read(folder / ".stderr");
+  std::filesystem::remove(folder / ".stderr");
+  return outcome;
+}
+
+}  // namespace tdb_test
+
+#endif  // TDB_TESTS_CLI_CLI_TEST_SUPPORT_H_
