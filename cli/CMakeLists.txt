@@ -23,6 +23,11 @@ add_library(tdb_cli STATIC
   measured_data.cc
   progress_bar.cc
   report.cc
+  report_calibrate.cc
+  report_html.cc
+  report_optimize.cc
+  report_simulate.cc
+  report_sweep.cc
   optimize_run.cc
   optimize_study.cc
   results_writer.cc

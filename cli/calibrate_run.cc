@@ -524,7 +524,7 @@ namespace {
 
 std::string SummaryJson(const Study& study, const cal::CalibrationResult& result) {
   nlohmann::ordered_json summary;
-  summary["tool"] = {{"version", ToolVersion()}, {"git", GitRevision()}};
+  AddToolAndProvenance(summary);
   summary["study"] = study.name;
   summary["kind"] = "calibrate";
   summary["status"] = result.ok() ? "ok" : "failed";

@@ -37,21 +37,24 @@ constexpr int kExitInternal = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitRunFailed = 3;
 
-constexpr char kNoSweepReportLine[] =
-    "tdb: report.html not written: the design-review report of a sweep is not in this version yet (use "
-    "--no-report to silence)";
-
-// Builds DIR/report.html after a run; the results are already written, so a report that cannot be built
-// (gnuplot missing) is said on stderr and turns the exit code to 1 without losing anything.
-int WriteReport(const std::filesystem::path& folder, bool quiet, int exit_code) {
+// Builds DIR/report.html (and with `pdf` report.pdf) after a run; the results are already written, so a report
+// that cannot be built (gnuplot or Chromium missing) is said on stderr and turns the exit code to 1 without
+// losing anything.
+int WriteReport(const std::filesystem::path& folder, bool quiet, bool pdf, int exit_code) {
   try {
     const ReportOutcome outcome = BuildReport(folder);
     if (!quiet) std::cout << "report: " << outcome.path.string() << "\n";
+    if (pdf) {
+      const std::filesystem::path printed = PrintReportPdf(outcome.path);
+      if (!quiet) std::cout << "report: " << printed.string() << "\n";
+    }
     return exit_code;
   } catch (const PlotError& e) {
     std::cerr << "tdb: report.html not written: " << e.what() << "\n";
-    return exit_code == kExitOk ? kExitInternal : exit_code;
+  } catch (const PdfError& e) {
+    std::cerr << "tdb: report.pdf not written: " << e.what() << "\n";
   }
+  return exit_code == kExitOk ? kExitInternal : exit_code;
 }
 
 struct RunArguments {
@@ -61,6 +64,7 @@ struct RunArguments {
   int threads = 1;
   bool quiet = false;
   bool no_report = false;
+  bool pdf = false;
 };
 
 Study LoadStudyOrDefault(const std::string& path, const std::vector<std::string>& overrides) {
@@ -103,17 +107,25 @@ int RunSweepStudy(const RunArguments& arguments, const Study& study, const std::
     std::cout << outcome.brief << "results: " << folder.string()
               << "/ (study.yaml, summary.json, cases/NNN/ with each case's study.yaml, summary.json, "
                  "timeseries.csv)\n";
-  if (!arguments.no_report) std::cerr << kNoSweepReportLine << "\n";
   if (outcome.ok) return kExitOk;
   std::cerr << "tdb: the sweep ran with failures: " << outcome.message << " (everything computed is in "
             << folder.string() << "/)\n";
   return kExitRunFailed;
 }
 
+int RunKind(const RunArguments& arguments, const Study& study, const std::filesystem::path& folder);
+
 int Run(const RunArguments& arguments) {
   const Study study = LoadStudyOrDefault(arguments.study, arguments.overrides);
   const std::filesystem::path folder =
       arguments.output.empty() ? std::filesystem::path("runs") / study.name : std::filesystem::path(arguments.output);
+  const int exit_code = RunKind(arguments, study, folder);
+  // a study the simulator rejected wrote no results to report on
+  if (arguments.no_report || exit_code == kExitBadInput) return exit_code;
+  return WriteReport(folder, arguments.quiet, arguments.pdf, exit_code);
+}
+
+int RunKind(const RunArguments& arguments, const Study& study, const std::filesystem::path& folder) {
   CreateFolder(folder);
   // the effective study first: an interrupted run can be repeated from its folder
   WriteEffectiveStudy(folder, study);
@@ -160,7 +172,7 @@ int Run(const RunArguments& arguments) {
       exit_code = kExitRunFailed;
       break;
   }
-  return arguments.no_report ? exit_code : WriteReport(folder, arguments.quiet, exit_code);
+  return exit_code;
 }
 
 int Check(const std::string& path, const std::vector<std::string>& overrides) {
@@ -185,7 +197,7 @@ int Init(const std::string& path, const std::string& kind_name, bool force) {
   return kExitOk;
 }
 
-int Report(const std::string& folder) {
+int Report(const std::string& folder, bool pdf) {
   std::error_code error;
   if (!std::filesystem::is_directory(folder, error)) {
     std::cerr << "tdb report: " << folder << ": cannot open: "
@@ -196,11 +208,12 @@ int Report(const std::string& folder) {
     const ReportOutcome outcome = BuildReport(folder);
     std::cout << "report: " << outcome.path.string() << " (" << outcome.plots << " plots)\n";
     for (const std::string& missing : outcome.missing) std::cerr << "tdb report: the run did not write " << missing << "\n";
+    if (pdf) std::cout << "report: " << PrintReportPdf(outcome.path).string() << "\n";
     return kExitOk;
   } catch (const PlotError& e) {
     std::cerr << "tdb report: " << e.what() << "\n";
     return kExitInternal;
-  } catch (const ReportUnavailable& e) {
+  } catch (const PdfError& e) {
     std::cerr << "tdb report: " << e.what() << "\n";
     return kExitInternal;
   }
@@ -302,6 +315,8 @@ int Main(int argc, char** argv) {
       ->type_name("N");
   run->add_flag("-q,--quiet", run_arguments.quiet, "print nothing but errors");
   run->add_flag("--no-report", run_arguments.no_report, "do not build report.html");
+  run->add_flag("--pdf", run_arguments.pdf, "also print the report to report.pdf (needs headless Chromium)")
+      ->excludes("--no-report");
 
   std::string check_study;
   std::vector<std::string> check_overrides;
@@ -324,6 +339,8 @@ int Main(int argc, char** argv) {
   std::string report_folder;
   CLI::App* report = app.add_subcommand("report", "(Re)build report.html of a finished or interrupted run.");
   report->add_option("DIR", report_folder, "the run's folder")->required();
+  bool report_pdf = false;
+  report->add_flag("--pdf", report_pdf, "also print it to report.pdf (needs headless Chromium)");
 
   std::string bench_study;
   int bench_repeat = 5;
@@ -368,7 +385,7 @@ int Main(int argc, char** argv) {
     if (*run) return Run(run_arguments);
     if (*check) return Check(check_study, check_overrides);
     if (*init) return Init(init_file, init_kind, init_force);
-    if (*report) return Report(report_folder);
+    if (*report) return Report(report_folder, report_pdf);
     if (*bench && bench_waterfall)
       return BenchWaterfall(bench_study, bench->count("--repeat") > 0 ? bench_repeat : 3, bench_threads,
                             bench->count("--duration") > 0 ? &bench_duration : nullptr);
@@ -388,6 +405,7 @@ int Main(int argc, char** argv) {
 }  // namespace tdb::cli
 
 int main(int argc, char** argv) {
+  tdb::cli::RecordCommandLine(argc, argv);
   try {
     return tdb::cli::Main(argc, argv);
   } catch (const std::exception& error) {

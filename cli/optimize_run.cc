@@ -14,6 +14,7 @@
 
 #include "cli/atomic_file.h"
 #include "cli/effective_study.h"
+#include "cli/results_writer.h"
 #include "cli/study_loader.h"
 #include "cli/study_schema.h"
 #include "cli/sweep.h"
@@ -328,7 +329,7 @@ OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& 
 
   // summary.json
   nlohmann::ordered_json summary;
-  summary["tool"] = {{"version", ToolVersion()}, {"git", GitRevision()}};
+  AddToolAndProvenance(summary);
   summary["study"] = study.name;
   summary["kind"] = "optimize";
   summary["status"] = result.ok() ? "ok" : "failed";

@@ -11,8 +11,8 @@
 
 namespace tdb::cli {
 
-// The report of this kind of study is not in this version yet (only simulate runs have one).
-class ReportUnavailable : public std::runtime_error {
+// The PDF of the report could not be printed (Chromium missing or failing); report.html itself is written.
+class PdfError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
@@ -23,10 +23,14 @@ struct ReportOutcome {
   int plots = 0;                      // SVG plots in the report
 };
 
-// Builds and writes DIR/report.html (atomically). Throws PlotError when gnuplot is missing (naming the
-// package), InputError when DIR holds no run at all (no study.yaml), ReportUnavailable for a kind whose report
-// is not in this version.
+// Builds and writes DIR/report.html (atomically) for a run of any kind, finished or interrupted. Throws
+// PlotError when gnuplot is missing (naming the package), InputError when DIR holds no run at all (no
+// study.yaml).
 ReportOutcome BuildReport(const std::filesystem::path& run_folder);
+
+// Prints report.html to report.pdf beside it through headless Chromium; returns the PDF's path. Throws PdfError.
+bool PdfPrinterAvailable();
+std::filesystem::path PrintReportPdf(const std::filesystem::path& report_html);
 
 // Lower-case hex SHA-256 of a text, for the report's provenance.
 std::string Sha256Hex(const std::string& text);

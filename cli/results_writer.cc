@@ -87,7 +87,7 @@ Json MetricsJson(const DropMetrics& m) {
 
 std::string SimulationSummaryJson(const Study& study, const SimulationResult& result) {
   Json summary = Json::object();
-  summary["tool"] = {{"version", ToolVersion()}, {"git", GitRevision()}};
+  AddToolAndProvenance(summary);
   summary["study"] = study.name;
   summary["kind"] = StudyKindName(study.kind);
   summary["status"] = result.ok() ? "ok" : "failed";

@@ -9,9 +9,18 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/study_loader.h"
+#include "cli/version.h"
 #include "core/simulation.h"
 
 namespace tdb::cli {
+
+// The "tool" object of every summary.json and its "provenance" (run start date, command line) that the
+// report shows. J is nlohmann::json or nlohmann::ordered_json.
+template <class J>
+void AddToolAndProvenance(J& summary) {
+  summary["tool"] = {{"version", ToolVersion()}, {"git", GitRevision()}};
+  summary["provenance"] = {{"date", RunStartDate()}, {"command_line", CommandLine()}};
+}
 
 // The "metrics" object of summary.json: the DropMetrics fields under their contract names, NaN as null. A sweep
 // summary holds the same object for each case.

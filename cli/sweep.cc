@@ -661,7 +661,7 @@ SweepRunOutcome SweepRunner::Run() {
 
   // the summary, from the records alone
   Json summary = Json::object();
-  summary["tool"] = {{"version", ToolVersion()}, {"git", GitRevision()}};
+  AddToolAndProvenance(summary);
   summary["study"] = study_.name;
   summary["kind"] = StudyKindName(study_.kind);
   std::vector<std::size_t> failed;

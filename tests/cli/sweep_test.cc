@@ -53,7 +53,9 @@ using ::testing::HasSubstr;
 // a JSON document with every wall_time_s set to null
 Json WithoutWallTime(Json json) {
   if (json.is_object()) {
-    for (auto& [key, value] : json.items()) value = key == "wall_time_s" ? Json(nullptr) : WithoutWallTime(value);
+    // the wall times and the provenance (start date, command line) are the run's own
+    for (auto& [key, value] : json.items())
+      value = key == "wall_time_s" || key == "provenance" ? Json(nullptr) : WithoutWallTime(value);
   } else if (json.is_array()) {
     for (auto& value : json) value = WithoutWallTime(value);
   }
@@ -416,12 +418,15 @@ TEST_F(Sweep, ResumeReusesFinishedCasesAndRecomputesChangedOnes) {
   for (std::size_t i : {0u, 1u, 3u})
     EXPECT_EQ(Json::parse(second)["cases"][i], Json::parse(first)["cases"][i]);
 
-  // nothing left to do: the same summary, byte for byte
+  // nothing left to do: the same summary, to the wall times (only the provenance is this run's)
   o = RunStudy("r", study(values), "out");
   ASSERT_EQ(o.status, 0) << o.err;
   EXPECT_EQ(CasesCounts(o.out).computed, 0);
   EXPECT_EQ(CasesCounts(o.out).reused, 4);
-  EXPECT_EQ(Read(dir_ / "out" / "summary.json"), second);
+  Json third = Json::parse(Read(dir_ / "out" / "summary.json")), expected = Json::parse(second);
+  third.erase("provenance");
+  expected.erase("provenance");
+  EXPECT_EQ(third, expected);
 
   // a case whose inputs changed is computed again, the others are not (a faster last case moves the default
   // spectrum limit too, which leaves the records valid)

@@ -1,0 +1,258 @@
+#include "cli/report_html.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <ctime>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "cli/report.h"
+#include "cli/study_schema.h"
+
+namespace tdb::cli::report {
+
+std::optional<std::string> ReadText(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::optional<Json> ReadJson(const std::filesystem::path& path) {
+  const std::optional<std::string> text = ReadText(path);
+  if (!text) return std::nullopt;
+  Json json = Json::parse(*text, nullptr, false);
+  if (json.is_discarded()) return std::nullopt;
+  return json;
+}
+
+std::string Escape(std::string_view text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string Number(double value, double scale) {
+  const double v = value * scale;
+  return std::isfinite(v) ? fmt::format("{:.4g}", v) : "n/a";
+}
+
+std::string Number(const Json& value, double scale) {
+  return value.is_number() ? Number(value.get<double>(), scale) : "n/a";
+}
+
+double NumberOr(const Json& object, const std::string& name) {
+  if (!object.is_object() || !object.contains(name) || !object[name].is_number()) return std::nan("");
+  return object[name].get<double>();
+}
+
+const std::vector<double>* Table::Column(const std::string& name) const {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return &columns[i];
+  return nullptr;
+}
+
+namespace {
+
+// One CSV line split at commas outside double quotes.
+std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> cells(1);
+  bool quoted = false;
+  for (char c : line) {
+    if (c == '"') quoted = !quoted;
+    else if (c == ',' && !quoted) cells.emplace_back();
+    else if (c != '\r') cells.back() += c;
+  }
+  return cells;
+}
+
+}  // namespace
+
+Table ParseCsv(const std::string& text) {
+  Table table;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line) && (line.empty() || line[0] == '#')) {
+  }
+  if (line.empty()) return table;
+  for (const std::string& cell : SplitCsvLine(line)) table.names.push_back(cell.substr(0, cell.find(" [")));
+  table.columns.resize(table.names.size());
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::vector<std::string> cells = SplitCsvLine(line);
+    if (cells.size() != table.names.size()) break;  // files are written atomically; a short line ends the table
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      char* end = nullptr;
+      const double value = std::strtod(cells[c].c_str(), &end);
+      table.columns[c].push_back(end != cells[c].c_str() ? value : std::nan(""));
+    }
+  }
+  return table;
+}
+
+std::vector<double> Pick(const std::vector<double>& column, const std::vector<std::size_t>& rows, double scale,
+                         double offset) {
+  std::vector<double> out;
+  out.reserve(rows.size());
+  for (std::size_t r : rows) out.push_back(column[r] * scale + offset);
+  return out;
+}
+
+double StudyValue(const Study& study, const std::string& key) {
+  const KeySpec* spec = FindKey(key);
+  const KeyValue value = spec ? spec->get(study.parameters) : std::nullopt;
+  return value ? *value : std::nan("");
+}
+
+const char* VerdictText(Verdict v) {
+  switch (v) {
+    case Verdict::kPass: return "pass";
+    case Verdict::kWarn: return "review";
+    case Verdict::kFail: return "fail";
+    case Verdict::kUnknown: return "n/a";
+  }
+  return "n/a";
+}
+
+std::string ChecksHtml(const std::vector<Check>& checks) {
+  std::string html = "<table class=\"checks\"><tr><th>check</th><th>value</th><th>limit</th><th>verdict</th><th>note</th></tr>\n";
+  for (const Check& c : checks)
+    html += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td class=\"{}\">{}</td><td class=\"note\">{}</td></tr>\n",
+                        Escape(c.what), Escape(c.value), Escape(c.limit), VerdictText(c.verdict), VerdictText(c.verdict),
+                        Escape(c.note));
+  return html + "</table>\n";
+}
+
+std::vector<Check> DropChecks(const Study& study, const Json& m) {
+  std::vector<Check> checks;
+  // the nested summary.json form ("max_temperature_K": {...}) or an optimize scenario's flat one
+  // ("max_temperature_K.inner_ring": ...)
+  std::vector<std::pair<std::string, double>> temperatures;
+  if (m.contains("max_temperature_K") && m["max_temperature_K"].is_object()) {
+    for (const auto& [name, value] : m["max_temperature_K"].items())
+      if (value.is_number()) temperatures.emplace_back(name, value.get<double>());
+  } else {
+    for (const auto& [name, value] : m.items())
+      if (name.rfind("max_temperature_K.", 0) == 0 && value.is_number())
+        temperatures.emplace_back(name.substr(18), value.get<double>());
+  }
+
+  const double stress = NumberOr(m, "peak_contact_stress_Pa");
+  const double allowable = StudyValue(study, "materials.allowable_contact_stress");
+  checks.push_back({"peak contact stress", fmt::format("{:.4g} MPa", stress / 1e6),
+                    fmt::format("≤ {:.4g} MPa (materials.allowable_contact_stress)", allowable / 1e6),
+                    !std::isfinite(stress) ? Verdict::kUnknown : stress <= allowable ? Verdict::kPass : Verdict::kFail,
+                    "Hertz line contact of journal in bore at the peak radial force, or the end-face pressure at the peak axial force"});
+
+  const double limit = StudyValue(study, "thermal.runaway_temperature");
+  double hottest = std::nan("");
+  std::string node;
+  for (const auto& [name, value] : temperatures)
+    if (!(value <= hottest)) hottest = value, node = name;
+  checks.push_back({"highest temperature",
+                    std::isfinite(hottest) ? fmt::format("{:.1f} °C ({})", hottest - 273.15, node) : "n/a (thermal model off)",
+                    fmt::format("≤ {:.1f} °C (thermal.runaway_temperature)", limit - 273.15),
+                    !std::isfinite(hottest) ? Verdict::kUnknown : hottest <= limit ? Verdict::kPass : Verdict::kFail, ""});
+
+  const Json flag = m.value("thermal_runaway", Json());
+  const bool runaway = flag.is_boolean() ? flag.get<bool>() : flag.is_number() && flag.get<double>() >= 0.5;
+  checks.push_back({"thermal runaway", runaway ? fmt::format("detected at {} s", Number(m.value("thermal_runaway_time_s", Json()))) : "none",
+                    "none", runaway ? Verdict::kFail : Verdict::kPass,
+                    "a node at its limit, or the inner ring heating faster and faster while the thermally induced load carries >= 10 % of the bearing load"});
+
+  std::string whirl = "n/a";
+  if (m.contains("whirl_state") && m["whirl_state"].is_string()) whirl = m["whirl_state"].get<std::string>();
+  for (const auto& [name, value] : m.items())  // optimize scenarios carry the state as 0/1 indicators
+    if (name.rfind("is_", 0) == 0 && value.is_number() && value.get<double>() >= 0.5) whirl = name.substr(3);
+  const Verdict whirl_verdict = whirl == "synchronous_whirl" ? Verdict::kPass
+                                : whirl == "subsynchronous_whip" || whirl == "backward_whirl" ? Verdict::kFail
+                                : whirl == "n/a" ? Verdict::kUnknown
+                                                 : Verdict::kWarn;
+  checks.push_back({"settled whirl state", whirl, "synchronous_whirl", whirl_verdict,
+                    "whip slides continuously: larger radial force and heat (paper §3)"});
+
+  const double residual = NumberOr(m, "energy_residual");
+  checks.push_back({"energy audit residual", fmt::format("{:.2g}", residual), "≤ 1e-6",
+                    !std::isfinite(residual) ? Verdict::kUnknown : residual <= 1e-6 ? Verdict::kPass : Verdict::kWarn,
+                    "E_kin + E_pot + E_elastic + dissipated work against E(0), over the energy the drop brings"});
+  return checks;
+}
+
+std::string InputsHtml(const Study& study) {
+  std::string html = "<table class=\"inputs\"><tr><th>key</th><th>value</th><th>unit</th><th>source</th></tr>\n";
+  for (const KeySpec& spec : ModelKeys()) {
+    const KeyValue value = spec.get(study.parameters);
+    const bool user = value != spec.Default();
+    const std::string source = user ? "study (differs from the default)" : "default: " + spec.meaning;
+    html += fmt::format("<tr{}><td>{}</td><td class=\"num\">{}</td><td>{}</td><td class=\"note\">{}</td></tr>\n",
+                        user ? " class=\"user\"" : "", Escape(spec.key), Escape(FormatValue(spec, value)),
+                        Escape(std::string(spec.SiUnit())), Escape(source));
+  }
+  return html + "</table>\n";
+}
+
+std::string PlotsHtml(const std::vector<std::string>& svgs) {
+  std::string html = "<div class=\"plots\">\n";
+  for (const std::string& svg : svgs) html += "<figure>" + svg + "</figure>\n";
+  return html + "</div>\n";
+}
+
+std::string MissingHtml(const std::vector<std::string>& missing) {
+  if (missing.empty()) return "";
+  std::string html = "<div class=\"missing\"><b>This run is incomplete.</b> Missing:<ul>";
+  for (const std::string& m : missing) html += "<li>" + Escape(m) + "</li>";
+  return html + "</ul>What is shown below is what the run wrote.</div>\n";
+}
+
+namespace {
+
+std::string Now() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  char text[64];
+  std::strftime(text, sizeof text, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&now));
+  return text;
+}
+
+const char* kStyle = R"(
+body { font-family: Helvetica, Arial, sans-serif; color: #222; max-width: 1100px; margin: 2em auto; padding: 0 1em; }
+h1 { font-size: 1.6em; margin-bottom: 0.2em; } h2 { font-size: 1.25em; border-bottom: 1px solid #bbb; margin-top: 1.6em; }
+h3 { font-size: 1.05em; margin-bottom: 0.3em; }
+table { border-collapse: collapse; margin: 0.6em 0; font-size: 0.9em; } th, td { border: 1px solid #ccc; padding: 3px 7px; text-align: left; vertical-align: top; }
+th { background: #f0f0f0; } td.num { text-align: right; font-variant-numeric: tabular-nums; } td.note { color: #555; font-size: 0.92em; }
+td.pass { background: #d8f0d8; font-weight: bold; } td.fail { background: #f6d0d0; font-weight: bold; } td.review { background: #fbeec8; font-weight: bold; }
+tr.user td { background: #eef4ff; } .plots { display: flex; flex-wrap: wrap; gap: 8px; } figure { margin: 0; flex: 1 1 520px; } .plots svg { width: 100%; height: auto; }
+.missing { background: #fbeec8; border: 1px solid #e0c060; padding: 0.5em 1em; } .meta { color: #555; }
+@media print { body { margin: 0; max-width: none; } h2 { page-break-after: avoid; } .plots svg { page-break-inside: avoid; } figure { page-break-inside: avoid; } table { page-break-inside: auto; } tr { page-break-inside: avoid; } }
+)";
+
+}  // namespace
+
+std::string ProvenanceHtml(const Json& summary, const std::string& study_text) {
+  const Json tool = summary.value("tool", Json::object());
+  std::string html = "<h2>Provenance</h2>\n<table>\n";
+  html += fmt::format("<tr><td>tool</td><td>tdb {} (git {})</td></tr>\n", Escape(tool.value("version", std::string("?"))),
+                      Escape(tool.value("git", std::string("?"))));
+  html += fmt::format("<tr><td>input (study.yaml) SHA-256</td><td><code>{}</code></td></tr>\n", Sha256Hex(study_text));
+  html += fmt::format("<tr><td>run date</td><td>{}</td></tr>\n", Escape(summary.value("date", std::string("not recorded"))));
+  html += fmt::format("<tr><td>command line</td><td><code>{}</code></td></tr>\n",
+                      Escape(summary.value("command_line", std::string("not recorded"))));
+  html += fmt::format("<tr><td>report built</td><td>{}</td></tr>\n</table>\n", Now());
+  return html;
+}
+
+std::string PageHtml(const std::string& title, const std::string& body) {
+  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + Escape(title) +
+         "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n" + body + "</body>\n</html>\n";
+}
+
+}  // namespace tdb::cli::report

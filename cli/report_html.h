@@ -1,0 +1,87 @@
+// Building blocks of the design-review report shared by every study kind: reading what a run wrote, HTML
+// escaping and number formatting, the verdict table, the inputs table, time-series files and the page frame.
+// Each kind's body lives in its own file (report_simulate.cc, report_sweep.cc, report_optimize.cc,
+// report_calibrate.cc); report.cc puts the page together.
+#ifndef TDB_CLI_REPORT_HTML_H_
+#define TDB_CLI_REPORT_HTML_H_
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/study_loader.h"
+
+namespace tdb::cli::report {
+
+using Json = nlohmann::json;
+
+// The whole file, or nothing when it cannot be opened.
+std::optional<std::string> ReadText(const std::filesystem::path& path);
+
+// summary.json (or any JSON file) parsed; nothing when missing or not JSON (an interrupted run).
+std::optional<Json> ReadJson(const std::filesystem::path& path);
+
+// Text for HTML: & < > " escaped.
+std::string Escape(std::string_view text);
+
+// A number for a table: 4 significant digits after scaling, "n/a" for null or non-finite.
+std::string Number(const Json& value, double scale = 1.0);
+std::string Number(double value, double scale = 1.0);
+
+// A numeric JSON member, NaN when absent or null.
+double NumberOr(const Json& object, const std::string& name);
+
+// A CSV as the run writes it (timeseries.csv, evaluations.csv, fit traces): a header of `name [unit]` (the
+// unit dropped from the name), then rows of numbers; '#' lines are skipped, text cells read as NaN.
+struct Table {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;
+  const std::vector<double>* Column(const std::string& name) const;
+  std::size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
+};
+Table ParseCsv(const std::string& text);
+
+// A column scaled (e.g. m -> mm) and offset, at the kept rows (see Thin in gnuplot.h).
+std::vector<double> Pick(const std::vector<double>& column, const std::vector<std::size_t>& rows, double scale,
+                         double offset = 0.0);
+
+// The value of a model key in a study (SI), NaN for a key that is not numeric.
+double StudyValue(const Study& study, const std::string& key);
+
+enum class Verdict { kPass, kWarn, kFail, kUnknown };
+const char* VerdictText(Verdict verdict);  // "pass", "review", "fail", "n/a" (also the cell's CSS class)
+
+struct Check {
+  std::string what, value, limit;
+  Verdict verdict;
+  std::string note;
+};
+std::string ChecksHtml(const std::vector<Check>& checks);
+
+// The verdicts of one drop against the study's limits (contact stress against materials.allowable_contact_stress,
+// the hottest node against thermal.runaway_temperature, thermal runaway, settled whirl state, energy-audit
+// residual) from its summary metrics (summary.json's "metrics" object, or an optimize scenario's flat metrics).
+std::vector<Check> DropChecks(const Study& study, const Json& metrics);
+
+// Every model key with its value, unit and where it came from (the study, or the default's source).
+std::string InputsHtml(const Study& study);
+
+// <figure>s in a flex box, one per SVG.
+std::string PlotsHtml(const std::vector<std::string>& svgs);
+
+// The box an incomplete run's report opens with, listing what is missing; "" when nothing is.
+std::string MissingHtml(const std::vector<std::string>& missing);
+
+// The provenance table: tool version and git revision, study.yaml hash, run date, command line, build date.
+std::string ProvenanceHtml(const Json& summary, const std::string& study_text);
+
+// The complete page around a body: DOCTYPE, inline print-friendly CSS, no external resource.
+std::string PageHtml(const std::string& title, const std::string& body);
+
+}  // namespace tdb::cli::report
+
+#endif  // TDB_CLI_REPORT_HTML_H_

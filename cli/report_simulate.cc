@@ -1,0 +1,146 @@
+// The report body of a simulate run: verdicts, headline metrics, the paper's six panels (Figures 5 and 6),
+// the energy and heat tables, the inputs and the solver statistics.
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "cli/gnuplot.h"
+#include "cli/report_kinds.h"
+
+namespace tdb::cli::report {
+namespace {
+
+std::string HeadlineHtml(const Json& m) {
+  struct Row { const char* label; const char* key; double scale; const char* unit; };
+  const Row rows[] = {
+      {"first axial impact", "first_axial_impact_s", 1e3, "ms"},
+      {"peak axial contact force", "peak_axial_force_N", 1e-3, "kN"},
+      {"… at", "peak_axial_force_time_s", 1e3, "ms"},
+      {"peak radial contact force", "peak_radial_force_N", 1e-3, "kN"},
+      {"… at", "peak_radial_force_time_s", 1e3, "ms"},
+      {"settled radial force (mean)", "settled_radial_force_N", 1e-3, "kN"},
+      {"settled orbit radius", "orbit_radius_m", 1e3, "mm"},
+      {"settled whirl speed", "whirl_speed_rad_s", 1.0, "rad/s"},
+      {"settled rotor speed", "rotor_speed_rad_s", 1.0, "rad/s"},
+      {"whirl ratio", "whirl_ratio", 1.0, ""},
+      {"directivity index", "directivity_index", 1.0, ""},
+      {"radial contact fraction", "radial_contact_fraction", 1.0, ""},
+      {"ring spin-up time (from first impact)", "ring_spinup_time_s", 1e3, "ms"},
+      {"peak radial contact stress", "peak_radial_contact_stress_Pa", 1e-6, "MPa"},
+      {"peak end-face pressure", "peak_axial_contact_pressure_Pa", 1e-6, "MPa"},
+      {"inner-ring heating rate (settle window)", "inner_ring_heating_rate_K_per_s", 1.0, "K/s"},
+      {"peak thermally induced load", "peak_thermal_load_N", 1e-3, "kN"},
+  };
+  std::string html = "<table><tr><th>metric</th><th>value</th><th>unit</th></tr>\n";
+  for (const Row& r : rows)
+    html += fmt::format("<tr><td>{}</td><td class=\"num\">{}</td><td>{}</td></tr>\n", Escape(r.label),
+                        Number(m.value(r.key, Json()), r.scale), r.unit);
+  html += fmt::format("<tr><td>whirl state</td><td class=\"num\">{}</td><td></td></tr>\n",
+                      Escape(m.value("whirl_state", std::string("n/a"))));
+  return html + "</table>\n";
+}
+
+std::string EnergyHtml(const Json& m) {
+  std::string html = "<table><tr><th>mechanism</th><th>dissipated [J]</th></tr>\n";
+  if (m.contains("dissipated_energy_J"))
+    for (const auto& [name, value] : m["dissipated_energy_J"].items())
+      html += fmt::format("<tr><td>{}</td><td class=\"num\">{}</td></tr>\n", Escape(name), Number(value));
+  if (m.contains("temperature_rise_K")) {
+    html += "</table>\n<table><tr><th>node</th><th>temperature rise [K]</th><th>highest [°C]</th></tr>\n";
+    for (const auto& [name, value] : m["temperature_rise_K"].items())
+      html += fmt::format("<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>\n", Escape(name),
+                          Number(value), Number(NumberOr(m.value("max_temperature_K", Json::object()), name) - 273.15));
+  }
+  return html + "</table>\n";
+}
+
+std::string SolverHtml(const Json& m) {
+  std::string html = "<table><tr><th>solver statistic</th><th>value</th></tr>\n";
+  if (m.contains("solver"))
+    for (const auto& [name, value] : m["solver"].items())
+      html += fmt::format("<tr><td>{}</td><td class=\"num\">{}</td></tr>\n", Escape(name), Number(value));
+  return html + "</table>\n";
+}
+
+}  // namespace
+
+std::vector<std::string> DropPlots(const Table& series, double radial_clearance_m) {
+  std::vector<std::string> svgs;
+  const std::vector<double>* t = series.Column("t");
+  if (!t || t->empty()) return svgs;
+  const std::vector<std::size_t> rows = Thin(series.rows(), 3000);
+  const std::vector<double> time = Pick(*t, rows, 1.0);
+  auto line = [&](const std::string& name, double scale, const std::string& title) {
+    const std::vector<double>* column = series.Column(name);
+    PlotSeries s;
+    if (column) s.columns = {time, Pick(*column, rows, scale)};
+    s.title = title;
+    return s;
+  };
+  auto render = [&](Plot plot) { svgs.push_back(RenderSvg(plot)); };
+
+  render({"(a) rotor axial displacement", "t [s]", "z [mm]", {line("z", 1e3, "journal z")}, "", 640, 380});
+  render({"(b) axial contact force on the inner ring", "t [s]", "F_a [kN]", {line("axial_force", 1e-3, "axial force")}, "", 640, 380});
+  {
+    Plot orbit{"(c) radial orbit of the journal centre", "x [mm]", "y [mm]", {}, "set size ratio -1", 520, 480};
+    PlotSeries path;
+    if (series.Column("x") && series.Column("y"))
+      path.columns = {Pick(*series.Column("x"), rows, 1e3), Pick(*series.Column("y"), rows, 1e3)};
+    path.title = "journal centre";
+    path.style = "lines lw 0.8";
+    orbit.series = {path, ClearanceCircle(radial_clearance_m)};
+    render(orbit);
+  }
+  render({"(d) radial contact force on the inner ring", "t [s]", "F_r [kN]", {line("radial_force", 1e-3, "radial force")}, "", 640, 380});
+  {
+    PlotSeries whirl = line("whirl_speed", 1.0, "whirl");
+    whirl.style = "lines lw 0.8";
+    render({"(e) rotation speeds", "t [s]", "speed [rad/s]",
+            {line("rotor_speed", 1.0, "rotor"), line("ring_speed", 1.0, "inner ring"), whirl}, "set key bottom right", 640, 380});
+  }
+  if (series.Column("T_inner_ring")) {
+    Plot temperatures{"(f) temperatures of the heat network", "t [s]", "temperature [°C]", {}, "set key top left", 640, 380};
+    for (const char* node : {"rotor", "inner_ring", "balls", "outer_ring", "housing"})
+      temperatures.series.push_back(line(std::string("T_") + node, 1.0, node));
+    for (PlotSeries& s : temperatures.series)
+      for (double& v : s.columns[1]) v -= 273.15;
+    render(temperatures);
+  }
+  return svgs;
+}
+
+PlotSeries ClearanceCircle(double radial_clearance_m) {
+  PlotSeries circle;
+  const double c = radial_clearance_m * 1e3;
+  std::vector<double> cx, cy;
+  for (int k = 0; k <= 180; ++k) cx.push_back(c * std::cos(k * M_PI / 90)), cy.push_back(c * std::sin(k * M_PI / 90));
+  circle.columns = {cx, cy};
+  circle.title = fmt::format("radial clearance {:.3g} mm", c);
+  circle.style = "lines lw 1.5 dt 2 lc rgb '#cc0000'";
+  return circle;
+}
+
+KindReport SimulateReport(const std::filesystem::path& folder, const Study& study, const Json& summary) {
+  KindReport report;
+  if (summary.empty()) report.missing.push_back("summary.json (the run did not finish: no metrics, no verdicts)");
+  const std::optional<std::string> series_text = ReadText(folder / "timeseries.csv");
+  if (!series_text) report.missing.push_back("timeseries.csv (no plots)");
+  const Json metrics = summary.value("metrics", Json::object());
+
+  std::string& body = report.body;
+  body += "<h2>Verdicts</h2>\n";
+  body += metrics.empty() ? std::string("<p>No verdicts: the run wrote no metrics.</p>\n") : ChecksHtml(DropChecks(study, metrics));
+  if (!metrics.empty()) body += "<h2>Headline results</h2>\n" + HeadlineHtml(metrics);
+  if (series_text) {
+    const std::vector<std::string> svgs = DropPlots(ParseCsv(*series_text), StudyValue(study, "tdb.radial_clearance"));
+    report.plots = static_cast<int>(svgs.size());
+    body += "<h2>Drop history (the paper's Figures 5 and 6)</h2>\n" + PlotsHtml(svgs);
+  }
+  if (!metrics.empty()) body += "<h2>Where the energy went, and the heat</h2>\n" + EnergyHtml(metrics);
+  body += "<h2>Inputs</h2>\n<p>Every key of the effective study, SI units. Highlighted rows differ from the default.</p>\n" +
+          InputsHtml(study);
+  if (!metrics.empty()) body += "<h2>Solver</h2>\n" + SolverHtml(metrics);
+  return report;
+}
+
+}  // namespace tdb::cli::report
