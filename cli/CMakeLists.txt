@@ -1,12 +1,17 @@
 # tdb_cli: the edge. Study files (YAML) -> validated typed structs, result files, the benchmark driver.
 # The only place that sees yaml-cpp, CLI11 (main.cc alone), JSON and files.
 
-# the embedded default study: the text of studies/paper_3000rpm.yaml compiled in, so `tdb run` works without a
-# file; CMake reconfigures when the study changes
-set(TDB_DEFAULT_STUDY_FILE ${PROJECT_SOURCE_DIR}/studies/paper_3000rpm.yaml)
+# the embedded default study: the text of studies/default_design.yaml (the design optimization) compiled in, so
+# `tdb run` works without a file; CMake reconfigures when the study changes
+set(TDB_DEFAULT_STUDY_FILE ${PROJECT_SOURCE_DIR}/studies/default_design.yaml)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${TDB_DEFAULT_STUDY_FILE})
 file(READ ${TDB_DEFAULT_STUDY_FILE} TDB_DEFAULT_STUDY_TEXT)
 get_filename_component(TDB_DEFAULT_STUDY_NAME ${TDB_DEFAULT_STUDY_FILE} NAME_WE)
+# the paper's 3000 r/min drop, which `tdb bench` times
+set(TDB_DROP_STUDY_FILE ${PROJECT_SOURCE_DIR}/studies/paper_3000rpm.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${TDB_DROP_STUDY_FILE})
+file(READ ${TDB_DROP_STUDY_FILE} TDB_DROP_STUDY_TEXT)
+get_filename_component(TDB_DROP_STUDY_NAME ${TDB_DROP_STUDY_FILE} NAME_WE)
 # and the paper's waterfall, which `tdb bench --waterfall` times
 set(TDB_WATERFALL_STUDY_FILE ${PROJECT_SOURCE_DIR}/studies/paper_waterfall.yaml)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${TDB_WATERFALL_STUDY_FILE})

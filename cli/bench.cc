@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <cmath>
+#include <fstream>
 #include <functional>
 #include <map>
 
@@ -12,6 +14,7 @@
 
 #include "cli/atomic_file.h"
 #include "cli/embedded_study.h"
+#include "cli/optimize_run.h"
 #include "cli/results_writer.h"
 #include "cli/sweep.h"
 #include "cli/version.h"
@@ -195,6 +198,77 @@ std::string WaterfallBenchTable(const Study& study, const std::vector<WaterfallB
   for (const auto* runs : {&serial, &parallel})
     for (const WaterfallBenchRun& run : *runs)
       if (!run.ok) out += fmt::format("a run on {} thread(s) failed: {}\n", run.threads, run.message);
+  return out;
+}
+
+Study OptimizeBenchStudy(const std::string& path) {
+  Study study = path.empty() ? LoadEmbeddedDefaultStudy() : LoadStudyFile(path);
+  if (study.kind != StudyKind::kOptimize)
+    throw InputError(fmt::format("{}: study.kind: --optimize times an optimize study, and this one is of kind '{}'",
+                                 path.empty() ? kEmbeddedStudySource : path, StudyKindName(study.kind)));
+  return study;
+}
+
+OptimizeBenchRun RunOptimizeBenchOnce(const Study& study, int threads) {
+  std::string pattern = (std::filesystem::temp_directory_path() / "tdb_bench.XXXXXX").string();
+  if (::mkdtemp(pattern.data()) == nullptr) throw OutputError(pattern + ": cannot create a temporary folder");
+  const std::filesystem::path folder = pattern;
+  OptimizeBenchRun run;
+  try {
+    const auto start = std::chrono::steady_clock::now();
+    WriteEffectiveStudy(folder, study);
+    OptimizeRunOptions options;
+    options.threads = threads;
+    options.quiet = true;
+    const OptimizeRunOutcome outcome = RunOptimize(study, folder, options);
+    run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    run.ok = outcome.exit_code == 0;
+    run.message = outcome.brief;
+    std::ifstream in(folder / "summary.json");
+    const nlohmann::json o = nlohmann::json::parse(in)["optimize"];
+    run.status = o.value("status", std::string("?"));
+    run.optimizer_time_s = o.value("wall_time_s", 0.0);
+    run.evaluations = o.value("evaluations", 0);
+    run.simulations = o.value("simulations", 0);
+    run.objective = o["optimum"].value("objective", std::nan(""));
+    run.optimum = o["optimum"]["x"].dump();
+  } catch (...) {
+    std::error_code error;
+    std::filesystem::remove_all(folder, error);
+    throw;
+  }
+  std::error_code error;
+  std::filesystem::remove_all(folder, error);
+  return run;
+}
+
+std::string OptimizeBenchTable(const Study& study, const std::vector<OptimizeBenchRun>& runs, int threads) {
+  auto spread = [&](const std::function<double(const OptimizeBenchRun&)>& value) {
+    std::vector<double> values;
+    for (const OptimizeBenchRun& run : runs) values.push_back(value(run));
+    return SpreadOf(values);
+  };
+  std::string out = fmt::format("tdb bench --optimize: {}, {} ({} scenarios, {} design variables), {} runs on {} threads ({})\n",
+                                study.name, study.optimize.algorithm, study.optimize.scenarios.size(),
+                                study.optimize.variables.size(), runs.size(), threads, VersionLine());
+  out += fmt::format("{:<34}{:>14}{:>14}{:>14}\n", "", "median", "min", "max");
+  auto row = [&](const char* label, const std::function<double(const OptimizeBenchRun&)>& value, const char* format) {
+    const Spread s = spread(value);
+    out += fmt::format("{:<34}", label);
+    for (double v : {s.median, s.min, s.max}) out += fmt::format(fmt::runtime(format), v);
+    out += "\n";
+  };
+  row("wall time to converge [s]", [](const OptimizeBenchRun& r) { return r.wall_time_s; }, "{:>14.2f}");
+  row("  of which the optimizer [s]", [](const OptimizeBenchRun& r) { return r.optimizer_time_s; }, "{:>14.2f}");
+  row("evaluations (designs)", [](const OptimizeBenchRun& r) { return double(r.evaluations); }, "{:>14.0f}");
+  row("evaluations per second", [](const OptimizeBenchRun& r) { return r.evaluations / r.optimizer_time_s; }, "{:>14.2f}");
+  row("drops simulated per second", [](const OptimizeBenchRun& r) { return r.simulations / r.optimizer_time_s; }, "{:>14.2f}");
+  row("objective at the optimum", [](const OptimizeBenchRun& r) { return r.objective; }, "{:>14.6g}");
+  bool same = true;
+  for (const OptimizeBenchRun& run : runs) same = same && run.optimum == runs.front().optimum;
+  out += fmt::format("{:<34}{}\n", "optimum", runs.empty() ? "n/a" : same ? "identical in every run" : "DIFFERS between runs");
+  for (const OptimizeBenchRun& run : runs)
+    if (run.status != "converged") out += fmt::format("a run ended {}: {}\n", run.status, run.message);
   return out;
 }
 

@@ -51,6 +51,29 @@ WaterfallBenchRun RunWaterfallBenchOnce(const Study& study, int threads);
 std::string WaterfallBenchTable(const Study& study, const std::vector<WaterfallBenchRun>& serial,
                                 const std::vector<WaterfallBenchRun>& parallel);
 
+// `tdb bench --optimize`: an optimize study (the embedded default design optimization) run as `tdb run` runs it,
+// each time into a fresh temporary folder so that every design is simulated (nothing replayed).
+struct OptimizeBenchRun {
+  bool ok = false;
+  std::string status;        // "converged", "budget_exhausted", ...
+  std::string message;
+  double wall_time_s = 0;    // [s] the whole run: evaluations, files, the optimum's traces
+  double optimizer_time_s = 0;  // [s] the optimization alone (summary.json's wall_time_s)
+  int evaluations = 0;       // designs
+  int simulations = 0;       // drops
+  double objective = 0;      // at the optimum
+  std::string optimum;       // the optimum's design variables, for comparing runs
+};
+
+// The embedded default study, or the optimize study in `path`; throws InputError for another kind.
+Study OptimizeBenchStudy(const std::string& path);
+
+OptimizeBenchRun RunOptimizeBenchOnce(const Study& study, int threads);
+
+// Medians of wall time to converge, evaluations per second and drops per second, and whether every run found
+// the same optimum.
+std::string OptimizeBenchTable(const Study& study, const std::vector<OptimizeBenchRun>& runs, int threads);
+
 // A summary.json text with every "wall_time_s" set to null: what must not differ between two runs.
 std::string WithoutWallTimes(const std::string& summary_json);
 

@@ -20,6 +20,7 @@
 #include "cli/calibrate_run.h"
 #include "cli/optimize_run.h"
 #include "cli/effective_study.h"
+#include "cli/embedded_study.h"
 #include "cli/progress_bar.h"
 #include "cli/results_writer.h"
 #include "cli/study_loader.h"
@@ -142,7 +143,8 @@ int RunKind(const RunArguments& arguments, const Study& study, const std::filesy
     const OptimizeRunOutcome outcome = RunOptimize(study, folder, options);
     if (!arguments.quiet)
       std::cout << outcome.brief << "results: " << folder.string()
-                << "/ (study.yaml, evaluations.csv, summary.json, best.yaml)\n";
+                << "/ (study.yaml, evaluations.csv, summary.json, best.yaml, scenarios/NAME/ with the baseline and "
+                   "optimum drops)\n";
     return outcome.exit_code;
   }
 
@@ -220,7 +222,10 @@ int Report(const std::string& folder, bool pdf) {
 }
 
 int Bench(const std::string& path, int repeat, double duration) {
-  const Study study = BenchStudy(LoadStudyOrDefault(path, {}), duration);
+  const Study study = BenchStudy(path.empty() ? LoadStudyText(EmbeddedDropStudyText(), "<embedded paper_3000rpm study>",
+                                                              EmbeddedDropStudyName())
+                                              : LoadStudyFile(path),
+                                 duration);
   std::vector<BenchRun> runs;
   for (int i = 0; i < repeat; ++i) {
     runs.push_back(RunBenchOnce(study));
@@ -250,6 +255,20 @@ int BenchWaterfall(const std::string& path, int repeat, int threads, const doubl
   for (const auto* runs : {&serial, &parallel})
     for (const WaterfallBenchRun& run : *runs)
       if (!run.ok) return kExitRunFailed;
+  return kExitOk;
+}
+
+int BenchOptimize(const std::string& path, int repeat, int threads) {
+  const Study study = OptimizeBenchStudy(path);
+  std::vector<OptimizeBenchRun> runs;
+  for (int i = 0; i < repeat; ++i) {
+    runs.push_back(RunOptimizeBenchOnce(study, threads));
+    std::cerr << "tdb bench --optimize: run " << i + 1 << "/" << repeat << ": " << runs.back().wall_time_s << " s, "
+              << runs.back().evaluations << " evaluations (" << runs.back().status << ")\n";
+  }
+  std::cout << OptimizeBenchTable(study, runs, threads);
+  for (const OptimizeBenchRun& run : runs)
+    if (!run.ok) return kExitRunFailed;
   return kExitOk;
 }
 
@@ -306,7 +325,8 @@ int Main(int argc, char** argv) {
       "Run a study and write study.yaml, summary.json and timeseries.csv to its folder (a sweep: summary.json and "
       "cases/NNN/ per case; rerun with the same -o to resume an interrupted sweep).");
   run->add_option("STUDY", run_arguments.study,
-                  "study file (YAML); without it, the embedded default study (the paper's 3000 r/min drop)");
+                  "study file (YAML); without it, the embedded default study (the design optimization of "
+                  "studies/default_design.yaml)");
   run->add_option("-o,--output", run_arguments.output, "folder for the results (default: runs/<study name>/)");
   run->add_option("--set", run_arguments.overrides, set_help)->type_name("KEY=VALUE")->allow_extra_args(false);
   run->add_option("--threads", run_arguments.threads,
@@ -346,17 +366,26 @@ int Main(int argc, char** argv) {
   int bench_repeat = 5;
   double bench_duration = 1.0;
   bool bench_waterfall = false;
+  bool bench_optimize = false;
   int bench_threads = 2;
   CLI::App* bench = app.add_subcommand(
-      "bench", "Run the performance benchmark (the paper's 3000 r/min drop, or with --waterfall the paper's "
-               "waterfall sweep on 1 and 2 threads) and print medians.");
+      "bench", "Run the performance benchmark (the paper's 3000 r/min drop; with --waterfall the paper's "
+               "waterfall sweep on 1 and 2 threads; with --optimize the default design optimization) and print "
+               "medians.");
   bench->add_option("--study", bench_study,
-                    "study file to time instead of the embedded one (with --waterfall: a sweep study)")
+                    "study file to time instead of the embedded one (with --waterfall: a sweep study, with "
+                    "--optimize: an optimize study)")
       ->type_name("FILE");
+  CLI::Option* bench_optimize_flag = bench->add_flag(
+      "--optimize", bench_optimize,
+      "time the default design optimization (the embedded default study) as `tdb run` runs it into a fresh "
+      "folder, on --threads threads: time to converge, evaluations per second");
   bench->add_flag("--waterfall", bench_waterfall,
                   "time the sweep studies/paper_waterfall.yaml (embedded), as `tdb run` runs it into a fresh "
-                  "folder, on 1 thread and on --threads threads; print both medians and the speed-up");
-  bench->add_option("--threads", bench_threads, "with --waterfall: the thread count compared with 1")
+                  "folder, on 1 thread and on --threads threads; print both medians and the speed-up")
+      ->excludes(bench_optimize_flag);
+  bench->add_option("--threads", bench_threads,
+                    "with --waterfall: the thread count compared with 1; with --optimize: the threads of the run")
       ->check(AtLeastOne())
       ->capture_default_str();
   bench->add_option("--repeat", bench_repeat, "number of runs (with --waterfall: of each thread count; default 3)")
@@ -389,6 +418,8 @@ int Main(int argc, char** argv) {
     if (*bench && bench_waterfall)
       return BenchWaterfall(bench_study, bench->count("--repeat") > 0 ? bench_repeat : 3, bench_threads,
                             bench->count("--duration") > 0 ? &bench_duration : nullptr);
+    if (*bench && bench_optimize)
+      return BenchOptimize(bench_study, bench->count("--repeat") > 0 ? bench_repeat : 3, bench_threads);
     if (*bench) return Bench(bench_study, bench_repeat, bench_duration);
   } catch (const InputError& error) {
     std::cerr << error.what() << "\n";

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <future>
 #include <iostream>
 #include <mutex>
 #include <sstream>
@@ -225,6 +226,27 @@ double ScenarioMetric(const DesignPoint& point, std::size_t scenario, const std:
   return optim::FindMetric(point.scenarios[scenario].metrics, metric).value_or(optim::kNaN);
 }
 
+// scenarios/<name>/baseline_timeseries.csv and optimum_timeseries.csv: the drop histories of the initial and the
+// optimal design, simulated again with the time series kept (an evaluation keeps only its metrics), for the
+// report's overlaid traces and for the engineer's own plots. Two simulations per scenario, run in parallel.
+void WriteScenarioTraces(const optim::DesignProblem& problem, const DesignResult& result,
+                         const std::filesystem::path& folder) {
+  if (result.baseline.x_si.empty() || result.optimum.x_si.empty()) return;
+  std::vector<std::future<void>> jobs;
+  for (std::size_t s = 0; s < problem.scenarios.size(); ++s)
+    for (const auto& [name, point] : {std::pair<const char*, const DesignPoint*>{"baseline", &result.baseline},
+                                      std::pair<const char*, const DesignPoint*>{"optimum", &result.optimum}}) {
+      const std::filesystem::path file = folder / "scenarios" / problem.scenarios[s].name / (std::string(name) + "_timeseries.csv");
+      const std::vector<double> x = point->x_si;
+      jobs.push_back(std::async(std::launch::async, [&problem, s, x, file] {
+        const SimulationResult run = tdb::Simulate(problem.ModelAt(x, static_cast<int>(s)), problem.simulation);
+        std::filesystem::create_directories(file.parent_path());
+        WriteFileAtomically(file, TimeSeriesCsv(run.series));
+      }));
+    }
+  for (std::future<void>& job : jobs) job.get();  // rethrows an OutputError
+}
+
 }  // namespace
 
 optim::DesignProblem BuildDesignProblem(const OptimizeDefinition& d, const StudyParameters& base) {
@@ -374,6 +396,7 @@ OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& 
     WriteFileAtomically(folder / "best.yaml", EffectiveStudyYaml(best));
   }
   WriteFileAtomically(folder / "summary.json", summary.dump(2) + "\n");
+  WriteScenarioTraces(problem, result, folder);
 
   OptimizeRunOutcome outcome;
   outcome.exit_code = result.ok() ? 0 : 3;

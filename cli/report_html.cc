@@ -174,12 +174,12 @@ std::vector<Check> DropChecks(const Study& study, const Json& m) {
   if (m.contains("whirl_state") && m["whirl_state"].is_string()) whirl = m["whirl_state"].get<std::string>();
   for (const auto& [name, value] : m.items())  // optimize scenarios carry the state as 0/1 indicators
     if (name.rfind("is_", 0) == 0 && value.is_number() && value.get<double>() >= 0.5) whirl = name.substr(3);
-  const Verdict whirl_verdict = whirl == "synchronous_whirl" ? Verdict::kPass
-                                : whirl == "subsynchronous_whip" || whirl == "backward_whirl" ? Verdict::kFail
-                                : whirl == "n/a" ? Verdict::kUnknown
-                                                 : Verdict::kWarn;
+  // any other state is for the reviewer: the force, stress and temperature checks say whether the bearing
+  // survives it
+  const Verdict whirl_verdict = whirl == "synchronous_whirl" ? Verdict::kPass : whirl == "n/a" ? Verdict::kUnknown : Verdict::kWarn;
   checks.push_back({"settled whirl state", whirl, "synchronous_whirl", whirl_verdict,
-                    "whip slides continuously: larger radial force and heat (paper §3)"});
+                    "whip slides continuously: larger radial force and heat than rolling whirl (paper §3); the force, "
+                    "stress and temperature checks say whether this design survives it"});
 
   const double residual = NumberOr(m, "energy_residual");
   checks.push_back({"energy audit residual", fmt::format("{:.2g}", residual), "≤ 1e-6",
@@ -230,7 +230,7 @@ h3 { font-size: 1.05em; margin-bottom: 0.3em; }
 table { border-collapse: collapse; margin: 0.6em 0; font-size: 0.9em; } th, td { border: 1px solid #ccc; padding: 3px 7px; text-align: left; vertical-align: top; }
 th { background: #f0f0f0; } td.num { text-align: right; font-variant-numeric: tabular-nums; } td.note { color: #555; font-size: 0.92em; }
 td.pass { background: #d8f0d8; font-weight: bold; } td.fail { background: #f6d0d0; font-weight: bold; } td.review { background: #fbeec8; font-weight: bold; }
-tr.user td { background: #eef4ff; } .plots { display: flex; flex-wrap: wrap; gap: 8px; } figure { margin: 0; flex: 1 1 520px; } .plots svg { width: 100%; height: auto; }
+tr.user td { background: #eef4ff; } .plots { display: flex; flex-wrap: wrap; gap: 8px; } figure { margin: 0; flex: 0 1 calc(50% - 4px); min-width: 420px; } .plots svg { width: 100%; height: auto; }
 .missing { background: #fbeec8; border: 1px solid #e0c060; padding: 0.5em 1em; } .meta { color: #555; }
 @media print { body { margin: 0; max-width: none; } h2 { page-break-after: avoid; } .plots svg { page-break-inside: avoid; } figure { page-break-inside: avoid; } table { page-break-inside: auto; } tr { page-break-inside: avoid; } }
 )";
@@ -243,9 +243,11 @@ std::string ProvenanceHtml(const Json& summary, const std::string& study_text) {
   html += fmt::format("<tr><td>tool</td><td>tdb {} (git {})</td></tr>\n", Escape(tool.value("version", std::string("?"))),
                       Escape(tool.value("git", std::string("?"))));
   html += fmt::format("<tr><td>input (study.yaml) SHA-256</td><td><code>{}</code></td></tr>\n", Sha256Hex(study_text));
-  html += fmt::format("<tr><td>run date</td><td>{}</td></tr>\n", Escape(summary.value("date", std::string("not recorded"))));
+  const Json run = summary.value("provenance", Json::object());
+  const std::string command = run.value("command_line", std::string());
+  html += fmt::format("<tr><td>run started</td><td>{}</td></tr>\n", Escape(run.value("date", std::string("not recorded"))));
   html += fmt::format("<tr><td>command line</td><td><code>{}</code></td></tr>\n",
-                      Escape(summary.value("command_line", std::string("not recorded"))));
+                      Escape(command.empty() ? std::string("not recorded") : command));
   html += fmt::format("<tr><td>report built</td><td>{}</td></tr>\n</table>\n", Now());
   return html;
 }

@@ -1,12 +1,312 @@
-// The report body of a optimize run (being written: this first version shows the inputs only).
+// The report body of an optimize run: what the optimization did to the design and the evidence for it. Verdicts
+// (convergence, feasibility, constraint margins, every scenario's drop checks at the optimum, design variables
+// held by a bound), baseline vs optimum for every scenario, the design variables, and the plots: convergence
+// history, design variables over the evaluations, constraint values over the evaluations, and per scenario the
+// baseline and optimum drop overlaid (radial force, orbit, inner-ring temperature).
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
 #include "cli/report_kinds.h"
+#include "cli/study_schema.h"
 
 namespace tdb::cli::report {
+namespace {
 
-KindReport OptimizeReport(const std::filesystem::path& /*folder*/, const Study& study, const Json& summary) {
+namespace fs = std::filesystem;
+
+// A point's metric in one scenario (the flat names of the evaluations), NaN when absent.
+double ScenarioValue(const Json& point, const std::string& scenario, const std::string& metric) {
+  return NumberOr(point.value("scenarios", Json::object()).value(scenario, Json::object()).value("metrics", Json::object()),
+                  metric);
+}
+
+std::string UnitOf(const std::string& key) {
+  const KeySpec* spec = FindKey(key);
+  return spec ? std::string(spec->SiUnit()) : std::string("-");
+}
+
+// Where a value sits in its bounds, 0..1 (in log for a log-scaled variable), for "held by a bound" and the plot.
+double Fraction(const OptimizeVariableDef& v, double value) {
+  if (v.log_scale && v.lower > 0 && value > 0)
+    return (std::log(value) - std::log(v.lower)) / (std::log(v.upper) - std::log(v.lower));
+  return (value - v.lower) / (v.upper - v.lower);
+}
+
+constexpr double kAtBoundFraction = 1e-3;  // within 0.1 % of the (scaled) range: the bound holds the design
+
+std::vector<Check> OptimizeChecks(const Study& study, const Json& o) {
+  std::vector<Check> checks;
+  const std::string status = o.value("status", std::string("n/a"));
+  checks.push_back({"optimizer", fmt::format("{} ({}, {} evaluations)", status, o.value("termination", std::string("?")),
+                                             Number(o.value("evaluations", Json()))),
+                    "converged", status == "converged" ? Verdict::kPass : status == "budget_exhausted" ? Verdict::kWarn : Verdict::kFail,
+                    "a budget that ran out leaves the optimum unconfirmed: rerun with a larger budget (replays the evaluations)"});
+  const Json optimum = o.value("optimum", Json::object());
+  const bool feasible = optimum.value("feasible", false);
+  checks.push_back({"optimum feasible", feasible ? "yes" : "no", "every constraint met", feasible ? Verdict::kPass : Verdict::kFail, ""});
+  const double improvement = NumberOr(o, "improvement_percent");
+  checks.push_back({"objective against the baseline", fmt::format("{} % better", Number(improvement)), "≥ 0 %",
+                    !std::isfinite(improvement) ? Verdict::kUnknown : improvement >= 0 ? Verdict::kPass : Verdict::kFail,
+                    "the optimum is never worse than the initial design"});
+  for (const Json& c : o.value("constraints", Json::array())) {
+    const std::string activity = c.value("activity", std::string("?"));
+    checks.push_back({"constraint " + c.value("metric", std::string("?")) + " " + c.value("sense", std::string("?")) + " " + Number(c.value("limit", Json())),
+                      fmt::format("{} (margin {}, {})", Number(c.value("value", Json())), Number(c.value("margin", Json())), activity),
+                      "margin ≥ 0", activity == "violated" ? Verdict::kFail : Verdict::kPass,
+                      activity == "active" ? "active: the limit shapes the optimum" : ""});
+  }
+  const Json x = optimum.value("x", Json::object());
+  for (const OptimizeVariableDef& v : study.optimize.variables) {
+    const double value = NumberOr(x, v.key);
+    if (!std::isfinite(value)) continue;
+    const double f = Fraction(v, value);
+    if (f < kAtBoundFraction || f > 1 - kAtBoundFraction)
+      checks.push_back({"design variable " + v.key, fmt::format("{} {} at its {} bound", Number(value), UnitOf(v.key), f < 0.5 ? "lower" : "upper"),
+                        "inside its bounds", Verdict::kWarn,
+                        "the bound, not the physics, holds the design here: confirm the bound is a real limit of the machine"});
+  }
+  // every scenario's drop checks at the optimum, each prefixed with the scenario
+  for (const OptimizeScenarioDef& s : study.optimize.scenarios) {
+    const Json metrics = optimum.value("scenarios", Json::object()).value(s.name, Json::object()).value("metrics", Json::object());
+    if (metrics.empty()) continue;
+    for (Check check : DropChecks(study, metrics)) {
+      check.what = s.name + ": " + check.what;
+      checks.push_back(check);
+    }
+  }
+  return checks;
+}
+
+std::string ScenarioTableHtml(const Study& study, const Json& o) {
+  struct Row { const char* label; const char* metric; double scale; const char* unit; };
+  const Row rows[] = {
+      {"peak radial contact force", "peak_radial_force_N", 1e-3, "kN"},
+      {"settled radial force", "settled_radial_force_N", 1e-3, "kN"},
+      {"peak axial contact force", "peak_axial_force_N", 1e-3, "kN"},
+      {"peak contact stress", "peak_contact_stress_Pa", 1e-6, "MPa"},
+      {"settled orbit radius", "orbit_radius_m", 1e3, "mm"},
+      {"whirl ratio", "whirl_ratio", 1.0, "-"},
+      {"synchronous whirl (1) or not (0)", "is_synchronous_whirl", 1.0, "-"},
+      {"inner-ring temperature rise", "temperature_rise_K.inner_ring", 1.0, "K"},
+      {"ball-set temperature rise", "temperature_rise_K.balls", 1.0, "K"},
+      {"inner-ring heating rate (settled)", "inner_ring_heating_rate_K_per_s", 1.0, "K/s"},
+      {"energy dissipated by bearing drag", "dissipated_energy.bearing_drag", 1.0, "J"},
+  };
+  const Json baseline = o.value("baseline", Json::object()), optimum = o.value("optimum", Json::object());
+  std::string html = "<table><tr><th>scenario</th><th>metric</th><th>unit</th><th>baseline</th><th>optimum</th><th>change</th></tr>\n";
+  for (const OptimizeScenarioDef& s : study.optimize.scenarios)
+    for (const Row& r : rows) {
+      const double before = ScenarioValue(baseline, s.name, r.metric), after = ScenarioValue(optimum, s.name, r.metric);
+      const double change = 100.0 * (after - before) / std::abs(before);
+      html += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>\n",
+                          Escape(s.name), r.label, r.unit, Number(before, r.scale), Number(after, r.scale),
+                          std::isfinite(change) && before != 0 ? fmt::format("{:+.1f} %", change) : "");
+    }
+  html += fmt::format("<tr><td colspan=\"3\"><b>objective</b> ({} over the scenarios)</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>\n",
+                      Escape(study.optimize.aggregate), Number(baseline.value("objective", Json())),
+                      Number(optimum.value("objective", Json())),
+                      o.contains("improvement_percent") ? fmt::format("{:+.1f} %", -NumberOr(o, "improvement_percent")) : "");
+  return html + "</table>\n";
+}
+
+std::string VariablesHtml(const Study& study, const Json& o) {
+  const Json x = o.value("optimum", Json::object()).value("x", Json::object());
+  std::string html = "<table><tr><th>design variable</th><th>unit</th><th>lower</th><th>initial</th><th>optimum</th><th>upper</th><th>scale</th><th>position in bounds</th></tr>\n";
+  for (const OptimizeVariableDef& v : study.optimize.variables) {
+    const double value = NumberOr(x, v.key);
+    const double f = Fraction(v, value);
+    html += fmt::format("<tr><td>{}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td>{}</td><td class=\"num\">{}</td></tr>\n",
+                        Escape(v.key), Escape(UnitOf(v.key)), Number(v.lower), Number(v.initial), Number(value), Number(v.upper),
+                        v.log_scale ? "log" : "linear",
+                        !std::isfinite(f) ? "n/a" : f < kAtBoundFraction ? "at lower bound" : f > 1 - kAtBoundFraction ? "at upper bound" : fmt::format("{:.0f} %", 100 * f));
+  }
+  return html + "</table>\n";
+}
+
+std::string RunHtml(const Study& study, const Json& o) {
+  std::string html = "<table><tr><th>optimizer</th><th>value</th></tr>\n";
+  auto row = [&](const std::string& what, const std::string& value) {
+    html += "<tr><td>" + Escape(what) + "</td><td>" + Escape(value) + "</td></tr>\n";
+  };
+  row("algorithm", o.value("algorithm", study.optimize.algorithm) +
+                       (o.value("algorithm_note", std::string()).empty() ? "" : " (" + o.value("algorithm_note", std::string()) + ")"));
+  row("termination", o.value("termination", std::string("n/a")));
+  row("evaluations (designs)", fmt::format("{} ({} simulated, {} replayed from evaluations.csv)", Number(o.value("evaluations", Json())),
+                                           Number(o.value("simulated", Json())), Number(o.value("replayed", Json()))));
+  row("simulations (drops)", Number(o.value("simulations", Json())));
+  row("wall time", Number(o.value("wall_time_s", Json())) + " s");
+  // a rerun that replayed every evaluation simulated nothing: its rate says nothing
+  if (NumberOr(o, "simulated") > 0) row("evaluations per second", Number(o.value("evaluations_per_second", Json())));
+  row("budget", fmt::format("{} evaluations, {} s, xtol_rel {}, ftol_rel {}", study.optimize.max_evaluations,
+                            study.optimize.max_time_s > 0 ? Number(study.optimize.max_time_s) : "unlimited",
+                            Number(study.optimize.xtol_rel), Number(study.optimize.ftol_rel)));
+  std::string objective;
+  for (const OptimizeTermDef& t : study.optimize.terms)
+    objective += fmt::format("{}{} × {}", objective.empty() ? "" : " + ", Number(t.weight), t.metric);
+  row("objective", study.optimize.aggregate + " over the scenarios of " + objective + ", each term over its reference (the baseline's value unless given)");
+  std::string scenarios;
+  for (const OptimizeScenarioDef& s : study.optimize.scenarios) {
+    std::string set;
+    for (const auto& [key, value] : s.set) set += fmt::format("{}{} = {}", set.empty() ? "" : ", ", key, Number(value));
+    scenarios += (scenarios.empty() ? "" : "; ") + s.name + (set.empty() ? "" : " (" + set + ")");
+  }
+  row("scenarios", scenarios);
+  return html + "</table>\n";
+}
+
+// The plots over the evaluations, from evaluations.csv (an interrupted run has it too).
+std::vector<std::string> HistoryPlots(const Study& study, const Table& evaluations) {
+  std::vector<std::string> svgs;
+  const std::vector<double>* index = evaluations.Column("index");
+  const std::vector<double>* objective = evaluations.Column("objective");
+  const std::vector<double>* feasible = evaluations.Column("feasible");
+  if (!index || !objective || index->empty()) return svgs;
+
+  {  // convergence: every design's objective, feasible or not, and the best feasible so far
+    PlotSeries good, bad, best;
+    good.columns = bad.columns = best.columns = {{}, {}};
+    double best_so_far = std::nan("");
+    for (std::size_t r = 0; r < index->size(); ++r) {
+      const bool ok = feasible && (*feasible)[r] >= 0.5 && std::isfinite((*objective)[r]);
+      PlotSeries& target = ok ? good : bad;
+      target.columns[0].push_back((*index)[r]);
+      target.columns[1].push_back((*objective)[r]);
+      if (ok && !((*objective)[r] >= best_so_far)) best_so_far = (*objective)[r];
+      best.columns[0].push_back((*index)[r]);
+      best.columns[1].push_back(best_so_far);
+    }
+    good.style = "points pt 7 ps 0.5 lc rgb '#1f77b4'";
+    good.title = "feasible design";
+    bad.style = "points pt 6 ps 0.6 lc rgb '#d62728'";
+    bad.title = "infeasible or failed design";
+    best.style = "steps lw 2 lc rgb '#2ca02c'";
+    best.title = "best feasible so far";
+    svgs.push_back(RenderSvg({"convergence history", "evaluation [-]", "objective [-]", {good, bad, best},
+                              "set logscale y\nset key top right", 640, 380}));
+  }
+  {  // the design variables, each as its position in its bounds (log-scaled ones in log)
+    Plot plot{"design variables over the evaluations", "evaluation [-]", "position in bounds [-] (0 lower, 1 upper)", {},
+              "set yrange [-0.05:1.05]\nset key outside right top vertical", 760, 380};
+    for (const OptimizeVariableDef& v : study.optimize.variables) {
+      const std::vector<double>* column = evaluations.Column(v.key);
+      if (!column) continue;
+      PlotSeries s;
+      s.columns = {*index, {}};
+      for (double value : *column) s.columns[1].push_back(Fraction(v, value));
+      s.title = v.key + (v.log_scale ? " (log)" : "");
+      s.style = "linespoints lw 1 pt 7 ps 0.3";
+      plot.series.push_back(s);
+    }
+    svgs.push_back(RenderSvg(plot));
+  }
+  for (std::size_t c = 0; c < study.optimize.constraints.size(); ++c) {  // each constraint's value and its limit
+    const OptimizeConstraintDef& def = study.optimize.constraints[c];
+    const std::string prefix = "constraint " + def.metric + " ";
+    const std::vector<double>* column = nullptr;
+    for (std::size_t i = 0; i < evaluations.names.size(); ++i)
+      if (evaluations.names[i].rfind(prefix, 0) == 0) column = &evaluations.columns[i];
+    if (!column) continue;
+    PlotSeries value, limit;
+    value.columns = {*index, *column};
+    value.style = "linespoints lw 1 pt 7 ps 0.4 lc rgb '#1f77b4'";
+    value.title = fmt::format("{} (worst scenario)", def.metric);
+    limit.columns = {{index->front(), index->back()}, {def.limit, def.limit}};
+    limit.style = "lines lw 2 dt 2 lc rgb '#cc0000'";
+    limit.title = fmt::format("limit {} {}", def.at_most ? "≤" : "≥", Number(def.limit));
+    const std::string unit = def.metric.find("_K") != std::string::npos ? "K"
+                             : def.metric.find("_Pa") != std::string::npos ? "Pa"
+                             : def.metric.find("_N") != std::string::npos ? "N"
+                             : def.metric.find("_m") != std::string::npos ? "m"
+                                                                          : "-";
+    svgs.push_back(RenderSvg({"constraint over the evaluations: " + def.metric, "evaluation [-]",
+                              def.metric + " [" + unit + "]", {value, limit}, "", 640, 380}));
+  }
+  return svgs;
+}
+
+// Per scenario the baseline and the optimum drop overlaid: radial force, orbit with both clearances, inner-ring
+// temperature (when the thermal model is on).
+std::vector<std::string> TracePlots(const fs::path& folder, const Study& study, const Json& o, std::vector<std::string>* missing) {
+  std::vector<std::string> svgs;
+  const double c_base = StudyValue(study, "tdb.radial_clearance");
+  const double c_opt = NumberOr(o.value("optimum", Json::object()).value("x", Json::object()), "tdb.radial_clearance");
+  for (const OptimizeScenarioDef& s : study.optimize.scenarios) {
+    const fs::path dir = folder / "scenarios" / s.name;
+    const std::optional<std::string> base_text = ReadText(dir / "baseline_timeseries.csv");
+    const std::optional<std::string> opt_text = ReadText(dir / "optimum_timeseries.csv");
+    if (!base_text || !opt_text) {
+      missing->push_back("scenarios/" + s.name + "/{baseline,optimum}_timeseries.csv (no overlaid traces for " + s.name + ")");
+      continue;
+    }
+    const Table base = ParseCsv(*base_text), opt = ParseCsv(*opt_text);
+    auto curve = [](const Table& table, const std::string& x, const std::string& y, double sx, double sy, double oy,
+                    const std::string& title, const std::string& style) {
+      PlotSeries series;
+      series.title = title;
+      series.style = style;
+      if (table.Column(x) && table.Column(y)) {
+        const std::vector<std::size_t> rows = Thin(table.rows(), 2500);
+        series.columns = {Pick(*table.Column(x), rows, sx), Pick(*table.Column(y), rows, sy, oy)};
+      }
+      return series;
+    };
+    const std::string kBase = "lines lw 1 lc rgb '#7f7f7f'", kOpt = "lines lw 1.2 lc rgb '#1f77b4'";
+    svgs.push_back(RenderSvg({s.name + ": radial contact force", "t [s]", "F_r [kN]",
+                              {curve(base, "t", "radial_force", 1, 1e-3, 0, "baseline", kBase),
+                               curve(opt, "t", "radial_force", 1, 1e-3, 0, "optimum", kOpt)}, "", 640, 380}));
+    Plot orbit{s.name + ": orbit of the journal centre", "x [mm]", "y [mm]",
+               {curve(base, "x", "y", 1e3, 1e3, 0, "baseline", "lines lw 0.6 lc rgb '#7f7f7f'"),
+                curve(opt, "x", "y", 1e3, 1e3, 0, "optimum", "lines lw 0.8 lc rgb '#1f77b4'")},
+               "set size ratio -1", 520, 480};
+    PlotSeries circle_base = ClearanceCircle(c_base);
+    circle_base.title = "baseline " + circle_base.title;
+    circle_base.style = "lines lw 1.2 dt 2 lc rgb '#7f7f7f'";
+    orbit.series.push_back(circle_base);
+    if (std::isfinite(c_opt)) {
+      PlotSeries circle_opt = ClearanceCircle(c_opt);
+      circle_opt.title = "optimum " + circle_opt.title;
+      orbit.series.push_back(circle_opt);
+    }
+    svgs.push_back(RenderSvg(orbit));
+    if (base.Column("T_inner_ring") && opt.Column("T_inner_ring"))
+      svgs.push_back(RenderSvg({s.name + ": inner-ring temperature", "t [s]", "temperature [°C]",
+                                {curve(base, "t", "T_inner_ring", 1, 1, -273.15, "baseline", kBase),
+                                 curve(opt, "t", "T_inner_ring", 1, 1, -273.15, "optimum", kOpt)},
+                                "set key top left", 640, 380}));
+  }
+  return svgs;
+}
+
+}  // namespace
+
+KindReport OptimizeReport(const fs::path& folder, const Study& study, const Json& summary) {
   KindReport report;
-  if (summary.empty()) report.missing.push_back("summary.json (the run did not finish)");
-  report.body = "<h2>Inputs</h2>\n" + InputsHtml(study);
+  const Json o = summary.value("optimize", Json::object());
+  if (o.empty()) report.missing.push_back("summary.json (the optimization did not finish: no optimum, no verdicts)");
+  const std::optional<std::string> evaluations_text = ReadText(folder / "evaluations.csv");
+  if (!evaluations_text) report.missing.push_back("evaluations.csv (no history of the designs tried)");
+
+  std::string& body = report.body;
+  if (!o.empty()) {
+    body += "<h2>Verdicts</h2>\n" + ChecksHtml(OptimizeChecks(study, o));
+    body += "<h2>Baseline and optimum</h2>\n<p>The initial design of the study against the optimum, in every scenario "
+            "(changes relative to the baseline).</p>\n" + ScenarioTableHtml(study, o);
+    body += "<h2>Design variables</h2>\n" + VariablesHtml(study, o);
+  }
+  std::vector<std::string> svgs;
+  if (evaluations_text) svgs = HistoryPlots(study, ParseCsv(*evaluations_text));
+  if (!svgs.empty()) body += "<h2>Optimization history</h2>\n" + PlotsHtml(svgs);
+  report.plots = static_cast<int>(svgs.size());
+  if (!o.empty()) {
+    const std::vector<std::string> traces = TracePlots(folder, study, o, &report.missing);
+    if (!traces.empty()) body += "<h2>Drops of the baseline and the optimum</h2>\n" + PlotsHtml(traces);
+    report.plots += static_cast<int>(traces.size());
+    body += "<h2>Optimizer</h2>\n" + RunHtml(study, o);
+  }
+  body += "<h2>Inputs</h2>\n<p>The base design (every model key, SI units; highlighted rows differ from the default). "
+          "The design variables above replace their keys.</p>\n" + InputsHtml(study);
   return report;
 }
 

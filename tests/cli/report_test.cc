@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 
 #include "cli/report.h"
+#include "tests/cli/cli_test_support.h"
+#include "tests/cli/report_test_support.h"
 
 namespace {
 
@@ -18,20 +20,9 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-const std::string kTdb = TDB_BINARY_DIR "/bin/tdb";
-
-std::string Read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-int Count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
-  return n;
-}
+using tdb_test::Count;
+using tdb_test::kTdb;
+using tdb_test::Read;
 
 class ReportTest : public ::testing::Test {
  protected:
@@ -39,7 +30,7 @@ class ReportTest : public ::testing::Test {
     char pattern[] = "/tmp/tdb_report_test.XXXXXX";
     ASSERT_NE(mkdtemp(pattern), nullptr);
     run_ = fs::path(pattern) / "run";
-    const std::string command = kTdb + " run --quiet --no-report -o " + run_.string() +
+    const std::string command = kTdb + " run " TDB_SOURCE_DIR "/studies/paper_3000rpm.yaml --quiet --no-report -o " + run_.string() +
                                 " --set simulation.duration=0.05 > /dev/null 2>&1";
     ASSERT_EQ(std::system(command.c_str()), 0);
   }
@@ -52,21 +43,9 @@ TEST_F(ReportTest, IsWellFormedSelfContainedAndHasItsSections) {
   const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(run_);
   EXPECT_TRUE(outcome.missing.empty());
   const std::string html = Read(outcome.path);
-  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
-  // balanced structure
-  for (const char* tag : {"html", "head", "body", "table", "svg", "figure", "tr"})
-    EXPECT_EQ(Count(html, std::string("<") + tag + ">") + Count(html, std::string("<") + tag + " "),
-              Count(html, std::string("</") + tag + ">"))
-        << tag;
-  // self-contained: no URL, no external resource
-  EXPECT_THAT(html, Not(HasSubstr("http://")));
-  EXPECT_THAT(html, Not(HasSubstr("https://")));
-  EXPECT_FALSE(std::regex_search(html, std::regex(R"(\ssrc\s*=)")));
-  EXPECT_THAT(html, Not(HasSubstr("<script")));
-  EXPECT_THAT(html, Not(HasSubstr("<link")));
-  for (const char* section : {"Verdicts", "Headline results", "Drop history", "Where the energy went", "Inputs", "Solver",
-                              "Provenance"})
-    EXPECT_THAT(html, HasSubstr(std::string("<h2>") + section)) << section;
+  tdb_test::ExpectWellFormedAndSelfContained(html);
+  tdb_test::ExpectSections(html, {"Verdicts", "Headline results", "Drop history", "Where the energy went", "Inputs",
+                                  "Solver", "Provenance"});
   // the verdicts of the review and the provenance
   EXPECT_THAT(html, HasSubstr("peak contact stress"));
   EXPECT_THAT(html, HasSubstr("SHA-256"));
@@ -77,12 +56,16 @@ TEST_F(ReportTest, HasTheSixPanelsEachAValidSvgWithLabelledAxes) {
   const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(run_);
   EXPECT_EQ(outcome.plots, 6);
   const std::string html = Read(outcome.path);
-  EXPECT_EQ(Count(html, "<svg"), 6);
+  const std::vector<std::string> svgs = tdb_test::SvgElements(html);
+  ASSERT_EQ(svgs.size(), 6u);
   EXPECT_EQ(Count(html, "</svg>"), 6);
   // axis labels with units, as gnuplot writes them into text elements
-  for (const char* label : {"t [s]", "z [mm]", "F_a [kN]", "x [mm]", "y [mm]", "F_r [kN]", "speed [rad/s]",
-                            "temperature [°C]"})
-    EXPECT_THAT(html, HasSubstr(label)) << label;
+  const std::vector<std::vector<std::string>> labels = {{"t [s]", "z [mm]"},      {"t [s]", "F_a [kN]"},
+                                                        {"x [mm]", "y [mm]"},     {"t [s]", "F_r [kN]"},
+                                                        {"t [s]", "speed [rad/s]"}, {"t [s]", "temperature [°C]"}};
+  for (std::size_t i = 0; i < svgs.size(); ++i) tdb_test::ExpectValidSvgWithLabels(svgs[i], labels[i]);
+  // the provenance names the command that made the run
+  EXPECT_THAT(html, HasSubstr("paper_3000rpm.yaml --quiet --no-report"));
 }
 
 TEST_F(ReportTest, AnInterruptedRunGetsAReportThatSaysWhatIsMissing) {

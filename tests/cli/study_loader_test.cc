@@ -320,7 +320,8 @@ TEST(EffectiveStudy, RoundTripIsExact) {
 
 TEST(EffectiveStudy, EmbeddedDefaultStudyRoundTrips) {
   const Study study = LoadEmbeddedDefaultStudy();
-  EXPECT_EQ(study.name, "paper_3000rpm");
+  EXPECT_EQ(study.name, "default_design");
+  EXPECT_EQ(study.kind, StudyKind::kOptimize);
   const std::string once = EffectiveStudyYaml(study);
   EXPECT_EQ(EffectiveStudyYaml(Load(once)), once);
 }

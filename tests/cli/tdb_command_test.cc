@@ -172,7 +172,7 @@ TEST_F(TdbCommand, MissingFile) {
 
 // A rule broken between an override and the embedded study points into the embedded study.
 TEST_F(TdbCommand, EmbeddedStudyLocations) {
-  const std::string study = Read(kStudies / "paper_3000rpm.yaml");
+  const std::string study = Read(kStudies / "default_design.yaml");
   const std::size_t at = study.find("end_face_outer_diameter:");
   ASSERT_NE(at, std::string::npos);
   const std::size_t line_start = study.rfind('\n', at) + 1;
@@ -309,16 +309,28 @@ TEST_F(TdbCommand, RunWritesTheThreeFiles) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 202);
 }
 
+// The embedded default study is the design optimization of studies/default_design.yaml (shortened drops here):
+// it runs into runs/default_design/ and prints what improved.
 TEST_F(TdbCommand, RunTheEmbeddedStudyIntoRunsName) {
-  const Outcome o = Tdb({"run", "--set", "simulation.duration=10 ms", "--no-report"});
+  const Outcome o = Tdb({"run", "--set", "simulation.duration=0.1 s", "--no-report", "--quiet"});
   ASSERT_EQ(o.status, 0) << o.err;
-  EXPECT_EQ(o.err, "");  // --no-report
-  EXPECT_THAT(o.out, HasSubstr("runs/paper_3000rpm/"));
-  EXPECT_TRUE(fs::exists(dir_ / "runs" / "paper_3000rpm" / "summary.json"));
-  EXPECT_TRUE(fs::exists(dir_ / "runs" / "paper_3000rpm" / "timeseries.csv"));
+  EXPECT_EQ(o.err, "");  // --quiet --no-report
+  const fs::path run = dir_ / "runs" / "default_design";
+  for (const char* file : {"study.yaml", "evaluations.csv", "summary.json", "best.yaml",
+                           "scenarios/drop_6000rpm/optimum_timeseries.csv"})
+    EXPECT_TRUE(fs::exists(run / file)) << file;
+  const nlohmann::json o6 = nlohmann::json::parse(Read(run / "summary.json"))["optimize"];
+  EXPECT_EQ(o6["algorithm"], "LN_COBYLA");
+  EXPECT_LE(o6["optimum"]["objective"].get<double>(), o6["baseline"]["objective"].get<double>());
   // the embedded study is the shipped file
-  EXPECT_EQ(Read(dir_ / "runs" / "paper_3000rpm" / "study.yaml"),
-            Tdb({"check", (kStudies / "paper_3000rpm.yaml").string(), "--set", "simulation.duration=10 ms"}).out);
+  EXPECT_EQ(Read(run / "study.yaml"),
+            Tdb({"check", (kStudies / "default_design.yaml").string(), "--set", "simulation.duration=0.1 s"}).out);
+
+  // without --quiet it says what improved
+  const Outcome loud = Tdb({"run", "--set", "simulation.duration=0.1 s", "--no-report", "-o", "again"});
+  ASSERT_EQ(loud.status, 0) << loud.err;
+  EXPECT_THAT(loud.out, HasSubstr("objective: baseline 1 -> optimum"));
+  EXPECT_THAT(loud.out, HasSubstr("drop_3000rpm: peak radial force"));
 }
 
 TEST_F(TdbCommand, BenchPrintsMedians) {
