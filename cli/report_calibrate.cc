@@ -1,12 +1,726 @@
-// The report body of a calibrate run (being written: this first version shows the inputs only).
+// The report body of a calibrate run: is the fit to be trusted, and what did it find. Verdicts (convergence,
+// residual scatter against the stated sigmas, estimates on a bound, correlations, identifiability, precision),
+// the estimates with standard errors and 95 % intervals, the fitted sensor offsets, the correlation matrix,
+// the run's identifiability warnings and notes, measured against simulated per channel, the residuals in sigmas
+// (and in the channel's unit), the feature comparisons, the fit statistics with the cost history, what the
+// study asks for (drops, parameters, residual terms) and the inputs.
+//
+// Sources: summary.json ("calibrate" object, see cli/calibrate_run.cc), traces.csv (measured, simulated at the
+// initial values and at the estimate, per drop and channel, without the fitted offsets) and the study's
+// calibrate section (bounds, sigmas, windows): the latter is all an interrupted run still has.
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "calibration/calibration.h"
+#include "calibration/features.h"
+#include "cli/calibrate_run.h"
+#include "cli/gnuplot.h"
 #include "cli/report_kinds.h"
+#include "cli/study_schema.h"
 
 namespace tdb::cli::report {
+namespace {
 
-KindReport CalibrateReport(const std::filesystem::path& /*folder*/, const Study& study, const Json& summary) {
+namespace fs = std::filesystem;
+namespace cal = tdb::calibration;
+
+// Judgement limits of the review (the calibration's own correlation limit is 0.95 too).
+constexpr double kLowestNormalizedRms = 0.5;   // below: the stated sigmas overstate the noise (SEs too wide)
+constexpr double kHighestNormalizedRms = 2.0;  // above: the model misses the data, or the sigmas are too small
+constexpr double kFailingNormalizedRms = 5.0;  // far above: the model does not describe the recording
+constexpr double kCorrelationLimit = 0.95;
+constexpr double kRelativeSeLimit = 0.10;      // a parameter known to better than 10 % (1 standard error)
+constexpr double kZ95 = 1.959964;              // two-sided 95 % quantile of the normal distribution
+
+// Colours of the drops: the same drop has the same colour in every plot (measured points, simulated lines).
+const char* const kDropColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+std::string DropColour(std::size_t drop) { return kDropColours[drop % (sizeof kDropColours / sizeof *kDropColours)]; }
+
+// A quantity as the report shows it: value_shown = value_SI * scale + offset.
+struct DisplayUnit {
+  std::string name;
+  double scale = 1.0;
+  double offset = 0.0;
+};
+
+// For values (a displacement in µm, a force in kN, a temperature in °C).
+DisplayUnit ValueUnit(const std::string& si) {
+  if (si == "m") return {"µm", 1e6};
+  if (si == "N") return {"kN", 1e-3};
+  if (si == "K") return {"°C", 1.0, -273.15};
+  if (si == "s") return {"ms", 1e3};
+  return {si.empty() ? "-" : si};
+}
+
+// For differences (residuals, offsets, RMS): no temperature offset, and forces in N, where the sensor noise is.
+DisplayUnit DifferenceUnit(const std::string& si) {
+  if (si == "m") return {"µm", 1e6};
+  if (si == "s") return {"ms", 1e3};
+  return {si.empty() ? "-" : si};
+}
+
+std::string Shown(double si_value, const DisplayUnit& unit) { return Number(si_value * unit.scale + unit.offset); }
+
+// An estimate with enough significant digits to show its uncertainty: 4, and more when the relative standard
+// error is below 0.1 % (1.000132e9 ± 1.6e5 must not read as "1e+09 … 1e+09").
+std::string Precise(double value, double relative_se) {
+  if (!std::isfinite(value)) return "n/a";
+  int digits = 4;
+  if (std::isfinite(relative_se) && relative_se > 0)
+    digits = std::clamp(static_cast<int>(std::ceil(-std::log10(relative_se))) + 2, 4, 10);
+  return fmt::format("{:.{}g}", value, digits);
+}
+
+std::string Percent(double fraction) {
+  if (std::isinf(fraction)) return "∞";
+  return std::isfinite(fraction) ? fmt::format("{:.3g} %", 100 * fraction) : std::string("n/a");
+}
+
+std::string DropLabel(std::size_t drop, const std::string& name) {
+  return name.empty() ? fmt::format("drop {}", drop) : fmt::format("drop {} ({})", drop, name);
+}
+
+// ---- traces.csv
+
+struct TraceSeries {
+  std::size_t drop = 0;
+  std::string drop_name, channel, unit;
+  std::vector<double> t, measured, initial, fitted;  // [s], [unit]
+};
+
+// Per drop and channel in the order of the file. Its header is
+// `drop,drop_name,channel,unit,t [s],measured,simulated_initial,simulated_fitted`; the name (a file name) is
+// not quoted, so a comma in it shifts the cells: the numbers are read from the end of the line.
+std::vector<TraceSeries> ParseTraces(const std::string& text) {
+  std::vector<TraceSeries> traces;
+  std::map<std::pair<std::size_t, std::string>, std::size_t> index;
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);  // the header
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::vector<std::string> cells(1);
+    for (char c : line) {
+      if (c == ',') cells.emplace_back();
+      else cells.back() += c;
+    }
+    if (cells.size() < 8) continue;
+    const std::size_t n = cells.size();
+    double numbers[4];
+    bool numeric = true;
+    for (int k = 0; k < 4; ++k) {
+      const std::string& cell = cells[n - 4 + k];
+      char* end = nullptr;
+      numbers[k] = std::strtod(cell.c_str(), &end);
+      numeric = numeric && end != cell.c_str();
+    }
+    char* end = nullptr;
+    const unsigned long drop = std::strtoul(cells[0].c_str(), &end, 10);
+    if (!numeric || end == cells[0].c_str()) continue;
+    std::string name = cells[1];
+    for (std::size_t k = 2; k + 6 < n; ++k) name += "," + cells[k];
+    const std::string& channel = cells[n - 6];
+    const auto key = std::make_pair(static_cast<std::size_t>(drop), channel);
+    auto found = index.find(key);
+    if (found == index.end()) {
+      found = index.emplace(key, traces.size()).first;
+      traces.push_back({key.first, name, channel, cells[n - 5], {}, {}, {}, {}});
+    }
+    TraceSeries& trace = traces[found->second];
+    trace.t.push_back(numbers[0]);
+    trace.measured.push_back(numbers[1]);
+    trace.initial.push_back(numbers[2]);
+    trace.fitted.push_back(numbers[3]);
+  }
+  return traces;
+}
+
+// The channels in the order they first appear.
+std::vector<std::string> Channels(const std::vector<TraceSeries>& traces) {
+  std::vector<std::string> channels;
+  for (const TraceSeries& trace : traces)
+    if (std::find(channels.begin(), channels.end(), trace.channel) == channels.end()) channels.push_back(trace.channel);
+  return channels;
+}
+
+// ---- the study's calibrate section and the summary, joined
+
+// The time-series term of the study that fits `channel` of `drop` at time t (first match), or nullptr.
+const cal::TimeSeriesResidual* SeriesTerm(const CalibrateDefinition* definition, std::size_t drop, const std::string& channel,
+                                          double t) {
+  if (!definition) return nullptr;
+  for (const cal::TimeSeriesResidual& term : definition->problem.time_series) {
+    if (term.channel != channel || (term.drop != cal::kEveryDrop && term.drop != drop)) continue;
+    const double duration = drop < definition->drops.size() ? definition->drops[drop].duration : term.t_end;
+    if (t >= term.t_begin && t <= std::min(term.t_end, duration) && t >= 0) return &term;
+  }
+  return nullptr;
+}
+
+// The fitted sensor offset of a drop's channel [SI], 0 when none was fitted (the model is compared as is).
+double FittedOffset(const Json& c, std::size_t drop, const std::string& channel) {
+  for (const Json& o : c.value("offsets", Json::array()))
+    if (o.value("drop", std::size_t(-1)) == drop && o.value("channel", std::string()) == channel) {
+      const double value = NumberOr(o, "value");
+      return std::isfinite(value) ? value : 0.0;
+    }
+  return 0.0;
+}
+
+const CalibrateParameter* StudyParameter(const CalibrateDefinition* definition, const std::string& key) {
+  if (!definition) return nullptr;
+  for (const CalibrateParameter& p : definition->parameters)
+    if (p.key == key) return &p;
+  return nullptr;
+}
+
+int Iterations(const Json& c) {
+  const Json history = c.value("history", Json::array());
+  return history.empty() ? 0 : history.back().value("iteration", 0);
+}
+
+// The largest off-diagonal |correlation| over every fitted quantity (parameters and offsets), with its pair.
+struct StrongestCorrelation {
+  double value = std::nan("");
+  std::string first, second;
+};
+StrongestCorrelation Strongest(const Json& correlation) {
+  StrongestCorrelation strongest;
+  const Json labels = correlation.value("labels", Json::array());
+  const Json matrix = correlation.value("matrix", Json::array());
+  for (std::size_t i = 0; i < matrix.size(); ++i)
+    for (std::size_t j = i + 1; j < matrix[i].size(); ++j)
+      if (matrix[i][j].is_number() && !(std::abs(matrix[i][j].get<double>()) <= std::abs(strongest.value))) {
+        strongest.value = matrix[i][j].get<double>();
+        strongest.first = i < labels.size() ? labels[i].get<std::string>() : std::to_string(i);
+        strongest.second = j < labels.size() ? labels[j].get<std::string>() : std::to_string(j);
+      }
+  return strongest;
+}
+
+// ---- verdicts
+
+std::vector<Check> CalibrateChecks(const Json& c) {
+  std::vector<Check> checks;
+  const std::string status = c.value("status", std::string("n/a"));
+  checks.push_back({"fit", fmt::format("{} ({} iterations, Ceres {})", status, Iterations(c), c.value("ceres_termination", std::string("?"))),
+                    "converged",
+                    status == "converged" ? Verdict::kPass : status == "no_convergence" ? Verdict::kWarn : Verdict::kFail,
+                    status == "no_convergence" ? "the iteration limit stopped the fit: the estimates are the best point found, "
+                                                 "not a verified minimum (raise calibrate.max_iterations)"
+                                               : c.value("ceres_message", std::string())});
+
+  // the residual scatter per channel (time series) or feature, over the drops
+  std::vector<std::string> names;
+  std::map<std::string, std::pair<double, double>> range;  // lowest, highest RMS/sigma
+  std::map<std::string, int> terms;
+  for (const Json& r : c.value("residual_rms", Json::array())) {
+    const std::string name = r.value("name", std::string("?"));
+    const double value = NumberOr(r, "normalized_rms");
+    if (!range.count(name)) names.push_back(name), range[name] = {value, value};
+    auto& [low, high] = range[name];
+    if (!(value >= low)) low = value;
+    if (!(value <= high)) high = value;
+    ++terms[name];
+  }
+  for (const std::string& name : names) {
+    const auto [low, high] = range[name];
+    const bool known = std::isfinite(low) && std::isfinite(high);
+    const Verdict verdict = !known ? Verdict::kUnknown
+                            : high > kFailingNormalizedRms ? Verdict::kFail
+                            : low >= kLowestNormalizedRms && high <= kHighestNormalizedRms ? Verdict::kPass
+                                                                                            : Verdict::kWarn;
+    const std::string value = terms[name] > 1 ? fmt::format("{} – {} σ ({} drops)", Number(low), Number(high), terms[name])
+                                              : fmt::format("{} σ", Number(high));
+    checks.push_back({"residual RMS of " + name, value,
+                      fmt::format("{} … {} σ", kLowestNormalizedRms, kHighestNormalizedRms), verdict,
+                      !known ? "" : high > kHighestNormalizedRms ? "the model misses the recording by more than its noise, or sigma is understated"
+                                  : low < kLowestNormalizedRms ? "smaller than the stated noise: sigma is overstated, the standard errors too wide"
+                                                               : "the residuals scatter as the stated sensor noise"});
+  }
+
+  std::vector<std::string> at_bound, imprecise;
+  double worst_relative = std::nan("");
+  std::string worst_key;
+  for (const Json& e : c.value("estimates", Json::array())) {
+    const std::string key = e.value("key", std::string("?"));
+    if (e.value("at_bound", false)) at_bound.push_back(key);
+    const double relative = NumberOr(e, "relative_standard_error");
+    if (!(relative <= worst_relative)) worst_relative = relative, worst_key = key;
+    if (e.value("relative_standard_error", Json()).is_null()) worst_relative = INFINITY, worst_key = key;
+  }
+  std::string bound_list;
+  for (const std::string& key : at_bound) bound_list += (bound_list.empty() ? "" : ", ") + key;
+  checks.push_back({"estimates on a bound", at_bound.empty() ? std::string("none") : bound_list, "none",
+                    at_bound.empty() ? Verdict::kPass : Verdict::kWarn,
+                    "an estimate on its bound is held there, not fitted: its standard error is not valid (widen the bound, or fix the key)"});
+  checks.push_back({"largest relative standard error", worst_key.empty() ? "n/a" : fmt::format("{} ({})", Percent(worst_relative), worst_key),
+                    fmt::format("≤ {:.0f} %", 100 * kRelativeSeLimit),
+                    worst_key.empty() ? Verdict::kUnknown : worst_relative <= kRelativeSeLimit ? Verdict::kPass : Verdict::kWarn,
+                    "1 standard error over the estimate (for a log-scaled key: the SE of its logarithm)"});
+
+  const StrongestCorrelation strongest = Strongest(c.value("correlation", Json::object()));
+  checks.push_back({"strongest correlation",
+                    std::isfinite(strongest.value) ? fmt::format("{:+.3f} ({} / {})", strongest.value, strongest.first, strongest.second) : "n/a",
+                    fmt::format("|r| < {}", kCorrelationLimit),
+                    !std::isfinite(strongest.value) ? Verdict::kUnknown
+                    : std::abs(strongest.value) < kCorrelationLimit ? Verdict::kPass : Verdict::kWarn,
+                    "over every fitted quantity (parameters and sensor offsets): a pair near ±1 is fitted only in combination"});
+
+  const Json warnings = c.value("warnings", Json::array());
+  const bool identifiable = c.value("identifiable", false);
+  checks.push_back({"identifiability", identifiable ? (warnings.empty() ? "yes, no warning" : fmt::format("yes, {} warning(s)", warnings.size()))
+                                                    : fmt::format("no ({} warning(s))", warnings.size()),
+                    "identifiable, no warning", identifiable && warnings.empty() ? Verdict::kPass : Verdict::kWarn,
+                    "the run's warnings are listed under Identifiability"});
+
+  const long failed = c.value("failed_simulations", 0L);
+  checks.push_back({"failed simulations", fmt::format("{} of {}", failed, c.value("simulations", 0L)), "0",
+                    failed == 0 ? Verdict::kPass : Verdict::kWarn, failed == 0 ? "" : c.value("last_failure", std::string())});
+  return checks;
+}
+
+// ---- tables
+
+std::string EstimatesHtml(const Json& c, const CalibrateDefinition* definition) {
+  std::string html =
+      "<table><tr><th>parameter</th><th>unit</th><th>start</th><th>fitted</th><th>standard error</th>"
+      "<th>95 % interval</th><th>relative SE</th><th>bounds</th><th>scale</th><th>flags</th></tr>\n";
+  for (const Json& e : c.value("estimates", Json::array())) {
+    const std::string key = e.value("key", std::string("?"));
+    const double value = NumberOr(e, "value"), se = NumberOr(e, "standard_error");
+    const bool log_scale = e.value("log_scale", false);
+    const double log_se = NumberOr(e, "log_standard_error");
+    // the interval the fit works in: multiplicative for a log-scaled key, where the SE is one of ln(value)
+    double low = value - kZ95 * se, high = value + kZ95 * se;
+    if (log_scale && std::isfinite(log_se)) low = value * std::exp(-kZ95 * log_se), high = value * std::exp(kZ95 * log_se);
+    const bool infinite = e.value("standard_error", Json()).is_null() || !std::isfinite(se);
+    const double relative = NumberOr(e, "relative_standard_error");
+    const std::string interval =
+        infinite ? std::string("unbounded (not identifiable)") : fmt::format("{} … {}", Precise(low, relative), Precise(high, relative));
+    const CalibrateParameter* p = StudyParameter(definition, key);
+    const std::string bounds = p ? fmt::format("{} … {}", Number(p->lower), Number(p->upper)) : std::string("n/a");
+    std::string flags;
+    if (e.value("at_bound", false)) flags += "at a bound ";
+    if (!e.value("identifiable", true)) flags += "not identifiable ";
+    if (p && !infinite && (low < p->lower || high > p->upper)) flags += "interval crosses a bound";
+    const bool flagged = !flags.empty();
+    html += fmt::format(
+        "<tr><td>{}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\"><b>{}</b></td><td class=\"num\">{}</td>"
+        "<td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td>{}</td><td class=\"{}\">{}</td></tr>\n",
+        Escape(key), Escape(e.value("unit", std::string())), Number(e.value("initial", Json())), Precise(value, relative),
+        infinite ? std::string("∞") : Number(se), interval, Percent(relative), bounds,
+        log_scale ? "log" : "linear", flagged ? "review" : "note", flagged ? Escape(flags) : "none");
+  }
+  return html + "</table>\n";
+}
+
+std::string OffsetsHtml(const Json& c) {
+  const Json offsets = c.value("offsets", Json::array());
+  if (offsets.empty()) return "";
+  std::string html =
+      "<p>Sensor offsets fitted with the parameters (estimate_offset): the model plus the offset is compared with "
+      "the recording.</p>\n<table><tr><th>drop</th><th>channel</th><th>offset</th><th>standard error</th><th>unit</th></tr>\n";
+  for (const Json& o : offsets) {
+    const DisplayUnit unit = DifferenceUnit(o.value("unit", std::string()));
+    html += fmt::format("<tr><td>{}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td>{}</td></tr>\n",
+                        o.value("drop", 0), Escape(o.value("channel", std::string())), Shown(NumberOr(o, "value"), unit),
+                        Shown(NumberOr(o, "standard_error"), unit), unit.name);
+  }
+  return html + "</table>\n";
+}
+
+// The correlation matrix as a table, each cell tinted by its value (red positive, blue negative, the stronger
+// the darker); the fitted model parameters come first, set apart from the sensor offsets.
+std::string CorrelationHtml(const Json& c) {
+  const Json correlation = c.value("correlation", Json::object());
+  const Json labels = correlation.value("labels", Json::array());
+  const Json matrix = correlation.value("matrix", Json::array());
+  if (matrix.empty()) return "<p>No correlation matrix: the run computed no covariance.</p>\n";
+  const std::size_t parameters = c.value("estimates", Json::array()).size();
+  std::string html = "<table class=\"correlation\"><tr><th></th>";
+  for (std::size_t j = 0; j < matrix.size(); ++j) html += fmt::format("<th class=\"num\">{}</th>", j + 1);
+  html += "</tr>\n";
+  for (std::size_t i = 0; i < matrix.size(); ++i) {
+    const std::string label = i < labels.size() && labels[i].is_string() ? labels[i].get<std::string>() : "?";
+    html += fmt::format("<tr{}><th>{} {}</th>", i == parameters ? " style=\"border-top:2px solid #444\"" : "", i + 1, Escape(label));
+    for (std::size_t j = 0; j < matrix[i].size(); ++j) {
+      const Json& cell = matrix[i][j];
+      if (!cell.is_number()) {
+        html += fmt::format("<td class=\"corr{}\">n/a</td>", i == j ? " diag" : "");
+        continue;
+      }
+      const double r = cell.get<double>();
+      const double strength = std::min(1.0, std::abs(r));
+      // white at 0, up to a saturated red (r > 0) or blue (r < 0) at |r| = 1; text stays dark on every tint
+      const std::string tint = i == j ? "#e8e8e8"
+                                      : r >= 0 ? fmt::format("rgba(214,39,40,{:.2f})", 0.7 * strength)
+                                               : fmt::format("rgba(31,119,180,{:.2f})", 0.7 * strength);
+      const bool strong = i != j && std::abs(r) >= kCorrelationLimit;
+      const double shown = std::abs(r) < 0.005 ? 0.0 : r;  // no "-0.00"
+      html += fmt::format("<td class=\"corr{}\" style=\"background:{}{}\">{:.2f}</td>", i == j ? " diag" : "", tint,
+                          strong ? ";font-weight:bold;outline:2px solid #000" : "", shown);
+    }
+    html += "</tr>\n";
+  }
+  html += "</table>\n<p class=\"meta\">Tint: red positive, blue negative, darker the stronger; |r| ≥ " +
+          fmt::format("{}", kCorrelationLimit) + " is outlined. Rows 1–" + std::to_string(parameters) +
+          " are the model parameters" + (matrix.size() > parameters ? ", the rest the fitted sensor offsets." : ".") + "</p>\n";
+  return html;
+}
+
+std::string IdentifiabilityHtml(const Json& c) {
+  std::string html;
+  const Json warnings = c.value("warnings", Json::array());
+  const Json notes = c.value("notes", Json::array());
+  html += fmt::format("<p>The run judged the parameters <b>{}</b>.</p>\n",
+                      c.value("identifiable", false) ? "identifiable" : "not identifiable");
+  if (warnings.empty()) {
+    html += "<p>No identifiability warning.</p>\n";
+  } else {
+    html += "<div class=\"missing\"><b>Warnings of the run</b><ul>";
+    for (const Json& w : warnings) html += "<li>" + Escape(w.is_string() ? w.get<std::string>() : w.dump()) + "</li>";
+    html += "</ul></div>\n";
+  }
+  if (!notes.empty()) {
+    html += "<p>What the data constrain:</p>\n<ul>";
+    for (const Json& n : notes) html += "<li>" + Escape(n.is_string() ? n.get<std::string>() : n.dump()) + "</li>";
+    html += "</ul>\n";
+  }
+  return html;
+}
+
+std::string ResidualTableHtml(const Json& c) {
+  std::string html =
+      "<table><tr><th>drop</th><th>term</th><th>values</th><th>RMS at the start</th><th>RMS fitted</th><th>unit</th>"
+      "<th>RMS fitted / σ</th></tr>\n";
+  for (const Json& r : c.value("residual_rms", Json::array())) {
+    const DisplayUnit unit = DifferenceUnit(r.value("unit", std::string()));
+    const double normalized = NumberOr(r, "normalized_rms");
+    const Verdict verdict = !std::isfinite(normalized)                   ? Verdict::kUnknown
+                            : normalized > kFailingNormalizedRms         ? Verdict::kFail
+                            : normalized >= kLowestNormalizedRms && normalized <= kHighestNormalizedRms ? Verdict::kPass
+                                                                         : Verdict::kWarn;
+    html += fmt::format(
+        "<tr><td>{}</td><td>{}{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td>{}</td>"
+        "<td class=\"num {}\">{}</td></tr>\n",
+        Escape(DropLabel(r.value("drop", std::size_t(0)), r.value("drop_name", std::string()))), Escape(r.value("name", std::string("?"))),
+        r.value("feature", false) ? " (feature)" : "", r.value("count", 0), Shown(NumberOr(r, "initial_rms"), unit),
+        Shown(NumberOr(r, "rms"), unit), unit.name, VerdictText(verdict), Number(normalized));
+  }
+  return html + "</table>\n";
+}
+
+std::string FeaturesHtml(const Json& c) {
+  const Json features = c.value("features", Json::array());
+  if (features.empty()) return "";
+  auto list = [](const Json& values, const DisplayUnit& unit) {
+    std::string text;
+    for (const Json& v : values) text += (text.empty() ? "" : ", ") + (v.is_number() ? Shown(v.get<double>(), unit) : std::string("n/a"));
+    return text.empty() ? std::string("–") : text;
+  };
+  std::string html =
+      "<table><tr><th>drop</th><th>feature</th><th>measured</th><th>simulated at the start</th><th>simulated fitted</th>"
+      "<th>unit</th></tr>\n";
+  for (const Json& f : features) {
+    const DisplayUnit unit = ValueUnit(f.value("unit", std::string()));
+    html += fmt::format("<tr><td>{}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td>{}</td></tr>\n",
+                        Escape(DropLabel(f.value("drop", std::size_t(0)), f.value("drop_name", std::string()))),
+                        Escape(f.value("kind", std::string("?"))), list(f.value("measured", Json::array()), unit),
+                        list(f.value("initial_simulated", Json::array()), unit), list(f.value("simulated", Json::array()), unit),
+                        unit.name);
+  }
+  return html + "</table>\n";
+}
+
+std::string FitStatisticsHtml(const Json& c, const CalibrateDefinition* definition) {
+  const Json history = c.value("history", Json::array());
+  int successful = 0;
+  for (const Json& h : history) successful += h.value("iteration", 0) > 0 && h.value("step_successful", false);
+  const long residuals = c.value("residual_count", 0L), fitted = c.value("fitted_count", 0L);
+  const Json cost = c.value("cost", Json::object());
+  struct Row { std::string what, value; };
+  std::vector<Row> rows = {
+      {"status", c.value("status", std::string("n/a"))},
+      {"Ceres termination", c.value("ceres_termination", std::string("?")) + ": " + c.value("ceres_message", std::string())},
+      {"iterations (successful steps)", fmt::format("{} ({})", Iterations(c), successful)},
+      {"simulations (failed)", fmt::format("{} ({})", c.value("simulations", 0L), c.value("failed_simulations", 0L))},
+      {"wall time", Number(c.value("wall_time_s", Json())) + " s"},
+      {"cost ½ Σ r² at the start → fitted", Number(cost.value("initial", Json())) + " → " + Number(cost.value("final", Json()))},
+      {"residuals N, fitted quantities P (parameters + offsets)", fmt::format("{}, {}", residuals, fitted)},
+      {"residual variance s² = 2 cost / (N − P)", Number(c.value("residual_variance", Json())) +
+                                                     " (1 when the residuals scatter as the stated sigmas; it scales the standard errors)"},
+  };
+  if (definition) {
+    const cal::CalibrationOptions& o = definition->options;
+    rows.push_back({"loss", o.loss == cal::RobustLoss::kNone ? std::string("none (least squares)")
+                                                              : fmt::format("{}, scale {} σ", cal::RobustLossName(o.loss), Number(o.loss_scale))});
+    rows.push_back({"iteration limit", std::to_string(o.max_iterations)});
+  }
+  const std::string failure = c.value("last_failure", std::string());
+  if (!failure.empty()) rows.push_back({"last failed simulation", failure});
+  std::string html = "<table><tr><th>statistic</th><th>value</th></tr>\n";
+  for (const Row& r : rows) html += fmt::format("<tr><td>{}</td><td>{}</td></tr>\n", Escape(r.what), Escape(r.value));
+  return html + "</table>\n";
+}
+
+// What the study asks: the drops, the fitted keys with bounds and start values, the residual terms. From the
+// study alone, so that an interrupted run's report still has it.
+std::string ProblemHtml(const CalibrateDefinition& d) {
+  std::string html = "<h3>Measured drops</h3>\n<table><tr><th>drop</th><th>file</th><th>scenario (set)</th><th>channels</th>"
+                     "<th>simulated</th></tr>\n";
+  for (std::size_t i = 0; i < d.drops.size(); ++i) {
+    const CalibrateDrop& drop = d.drops[i];
+    std::string set, channels;
+    for (const auto& [key, value] : drop.set) {
+      const KeySpec* spec = FindKey(key);
+      set += (set.empty() ? "" : ", ") + key + " = " + Number(value) + (spec ? " " + std::string(spec->SiUnit()) : "");
+    }
+    for (const ColumnMap& map : drop.channels)
+      channels += (channels.empty() ? "" : ", ") + map.channel + " ← " + map.column + " [" + map.unit + "]";
+    html += fmt::format("<tr><td>{}</td><td><code>{}</code></td><td>{}</td><td>{}</td><td class=\"num\">{} ms</td></tr>\n", i,
+                        Escape(drop.file), Escape(set.empty() ? "the base model" : set), Escape(channels), Number(drop.duration, 1e3));
+  }
+  html += "</table>\n<h3>Fitted parameters</h3>\n<table><tr><th>key</th><th>lower</th><th>start</th><th>upper</th>"
+          "<th>unit</th><th>scale</th></tr>\n";
+  for (std::size_t i = 0; i < d.parameters.size(); ++i) {
+    const CalibrateParameter& p = d.parameters[i];
+    const std::string unit = i < d.problem.parameters.size() ? d.problem.parameters[i].unit : "";
+    html += fmt::format("<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td>{}</td><td>{}</td></tr>\n",
+                        Escape(p.key), Number(p.lower), Number(p.initial), Number(p.upper), Escape(unit), p.log_scale ? "log" : "linear");
+  }
+  html += "</table>\n<h3>Residual terms</h3>\n<table><tr><th>term</th><th>drops</th><th>σ</th><th>window</th><th>sensor offset</th></tr>\n";
+  auto drops = [](std::size_t drop) { return drop == cal::kEveryDrop ? std::string("every drop") : fmt::format("drop {}", drop); };
+  for (const cal::TimeSeriesResidual& s : d.problem.time_series) {
+    // the SI unit of the channel (the simulated channels: x, y, z, orbit_radius, *_force, *_speed, T_<node>)
+    const std::string si = s.channel.rfind("T_", 0) == 0 ? "K" : s.channel.find("force") != std::string::npos ? "N"
+                           : s.channel.find("speed") != std::string::npos                                    ? "rad/s"
+                                                                                                             : "m";
+    const DisplayUnit unit = DifferenceUnit(si);
+    html += fmt::format("<tr><td>time series {}</td><td>{}</td><td class=\"num\">{} {}</td><td>{} … {} ms</td><td>{}</td></tr>\n",
+                        Escape(s.channel), drops(s.drop), Shown(s.sigma, unit), unit.name, Number(s.t_begin, 1e3),
+                        std::isfinite(s.t_end) ? Number(s.t_end, 1e3) : std::string("end"), s.estimate_offset ? "fitted" : "none");
+  }
+  for (const cal::FeatureResidual& f : d.problem.features) {
+    const DisplayUnit unit = DifferenceUnit(cal::FeatureUnit(f.kind));
+    html += fmt::format("<tr><td>feature {}</td><td>{}</td><td class=\"num\">{} {}</td><td>{} … {}</td><td>–</td></tr>\n",
+                        cal::FeatureKindName(f.kind), drops(f.drop), Shown(f.sigma, unit), unit.name,
+                        f.t_begin ? Number(*f.t_begin, 1e3) + " ms" : std::string("start"),
+                        f.t_end ? Number(*f.t_end, 1e3) + " ms" : std::string("end"));
+  }
+  html += "</table>\n";
+  const cal::CalibrationOptions& o = d.options;
+  html += fmt::format("<p>Loss: {}; at most {} iterations; integrator relative tolerance of each fitted simulation: {}.</p>\n",
+                      cal::RobustLossName(o.loss), o.max_iterations,
+                      o.relative_tolerance > 0 ? Number(o.relative_tolerance) : std::string("the study's"));
+  return html;
+}
+
+// ---- plots
+
+// A plot's series that draws nothing and only explains a line style in the key.
+PlotSeries KeyEntry(const std::string& style, const std::string& title) {
+  PlotSeries entry;
+  entry.style = style;
+  entry.title = title;
+  return entry;
+}
+
+// Points per drop and channel: each measured point is an SVG element of its own (~80 bytes), a simulated line
+// costs less per point; with these a plot of 3 drops stays near 100 kB and still shows every bounce.
+constexpr std::size_t kMeasuredPoints = 300;
+constexpr std::size_t kSimulatedPoints = 1200;
+constexpr std::size_t kResidualPoints = 400;
+
+// Measured against simulated, one plot per channel with every drop: the recording minus the fitted sensor offset
+// as points, the model at the estimate as a line, at the start values dotted.
+std::string TracePlot(const std::string& channel, const std::vector<TraceSeries>& traces, const Json& c) {
+  const std::string si = traces.front().unit;
+  const DisplayUnit unit = ValueUnit(si);
+  Plot plot{"measured and simulated " + channel, "t [ms]", channel + " [" + unit.name + "]", {}, "set key below horizontal", 640, 440};
+  bool offsets = false;
+  for (const TraceSeries& trace : traces) {
+    const std::string colour = DropColour(trace.drop);
+    const double offset = FittedOffset(c, trace.drop, channel);
+    offsets = offsets || offset != 0.0;
+    const std::vector<std::size_t> measured_rows = Thin(trace.t.size(), kMeasuredPoints);
+    const std::vector<std::size_t> simulated_rows = Thin(trace.t.size(), kSimulatedPoints);
+    PlotSeries measured;
+    measured.columns = {Pick(trace.t, measured_rows, 1e3), Pick(trace.measured, measured_rows, unit.scale, unit.offset - offset * unit.scale)};
+    measured.style = "points pt 7 ps 0.3 lc rgb '" + colour + "'";
+    measured.title = DropLabel(trace.drop, trace.drop_name);
+    PlotSeries initial;
+    const std::vector<std::size_t> initial_rows = Thin(trace.t.size(), kSimulatedPoints / 4);  // a dotted hint
+    initial.columns = {Pick(trace.t, initial_rows, 1e3), Pick(trace.initial, initial_rows, unit.scale, unit.offset)};
+    initial.style = "lines lw 1 dt 3 lc rgb '" + colour + "'";
+    PlotSeries fitted;
+    fitted.columns = {Pick(trace.t, simulated_rows, 1e3), Pick(trace.fitted, simulated_rows, unit.scale, unit.offset)};
+    fitted.style = "lines lw 1.5 lc rgb '" + colour + "'";
+    plot.series.push_back(initial);
+    plot.series.push_back(measured);
+    plot.series.push_back(fitted);
+  }
+  plot.series.push_back(KeyEntry("points pt 7 ps 0.5 lc rgb '#444444'", offsets ? "measured − fitted offset" : "measured"));
+  plot.series.push_back(KeyEntry("lines lw 1.5 lc rgb '#444444'", "simulated, fitted"));
+  plot.series.push_back(KeyEntry("lines lw 1 dt 3 lc rgb '#444444'", "simulated, start values"));
+  return RenderSvg(plot);
+}
+
+// The normalized residuals (simulated + offset − measured) / σ of one channel over the fitted windows, every drop;
+// ±2 σ dashed. When one σ holds for every drop the right axis reads the residual in the channel's unit.
+std::string ResidualPlot(const std::string& channel, const std::vector<TraceSeries>& traces, const Json& c,
+                         const CalibrateDefinition* definition) {
+  const DisplayUnit unit = DifferenceUnit(traces.front().unit);
+  Plot plot{"residuals of " + channel + " at the estimate", "t [ms]", "(simulated − measured) / σ [-]", {}, "", 640, 420};
+  double largest = 0, t_low = INFINITY, t_high = -INFINITY, common_sigma = std::nan("");
+  bool one_sigma = true;
+  for (const TraceSeries& trace : traces) {
+    const double offset = FittedOffset(c, trace.drop, channel);
+    // every outlier beyond 2 σ, and of the rest equally spaced samples: a light plot that hides no bad point
+    const std::vector<std::size_t> kept = Thin(trace.t.size(), kResidualPoints);
+    PlotSeries points;
+    points.columns.resize(2);
+    for (std::size_t i = 0, next = 0; i < trace.t.size(); ++i) {
+      const bool sampled = next < kept.size() && kept[next] == i;
+      if (sampled) ++next;
+      const cal::TimeSeriesResidual* term = SeriesTerm(definition, trace.drop, channel, trace.t[i]);
+      if (!term) continue;
+      const double r = (trace.fitted[i] + offset - trace.measured[i]) / term->sigma;
+      if (std::isfinite(r)) largest = std::max(largest, std::abs(r));
+      t_low = std::min(t_low, trace.t[i] * 1e3), t_high = std::max(t_high, trace.t[i] * 1e3);
+      if (std::isnan(common_sigma)) common_sigma = term->sigma;
+      one_sigma = one_sigma && term->sigma == common_sigma;
+      if (!sampled && !(std::abs(r) > 2)) continue;
+      points.columns[0].push_back(trace.t[i] * 1e3);
+      points.columns[1].push_back(r);
+    }
+    points.style = "points pt 7 ps 0.25 lc rgb '" + DropColour(trace.drop) + "'";
+    points.title = DropLabel(trace.drop, trace.drop_name);
+    plot.series.push_back(points);
+  }
+  if (std::isfinite(t_low)) {
+    for (double level : {2.0, -2.0}) {
+      PlotSeries band;
+      band.columns = {{t_low, t_high}, {level, level}};
+      band.style = "lines lw 1 dt 2 lc rgb '#555555'";
+      band.title = level > 0 ? "±2 σ" : "";
+      plot.series.push_back(band);
+    }
+  }
+  const double range = std::max(4.0, std::ceil(largest * 1.1));
+  plot.extra += fmt::format("set key below horizontal\nset yrange [{}:{}]\n", -range, range);
+  if (one_sigma && std::isfinite(common_sigma)) {
+    // the same scale in the channel's unit on the right: one σ there is the stated sensor noise
+    const double sigma_shown = common_sigma * unit.scale;
+    plot.extra += fmt::format("set y2range [{}:{}]\nset y2tics\nset ytics nomirror\nset y2label \"{}\"\n", -range * sigma_shown,
+                              range * sigma_shown, "simulated − measured [" + unit.name + "]");
+    plot.title += fmt::format(" (σ = {} {})", Number(sigma_shown), unit.name);
+  }
+  return RenderSvg(plot);
+}
+
+// The cost at every iteration (log scale): accepted steps joined, rejected trial steps as crosses.
+std::string CostPlot(const Json& c) {
+  PlotSeries accepted, rejected;
+  accepted.columns.resize(2), rejected.columns.resize(2);
+  for (const Json& h : c.value("history", Json::array())) {
+    const double cost = NumberOr(h, "cost");
+    if (!(cost > 0)) continue;
+    PlotSeries& into = h.value("step_successful", false) ? accepted : rejected;
+    into.columns[0].push_back(h.value("iteration", 0));
+    into.columns[1].push_back(cost);
+  }
+  accepted.style = "linespoints lw 1.5 pt 7 ps 0.6 lc rgb '#1f77b4'";
+  accepted.title = "accepted step";
+  rejected.style = "points pt 2 ps 1 lc rgb '#d62728'";
+  rejected.title = "rejected step (shortened)";
+  if (rejected.columns[0].empty()) rejected.columns.clear();
+  // a tic at every iteration while they are few enough to read
+  const std::string tics = Iterations(c) <= 15 ? "\nset xtics 1" : "";
+  return RenderSvg({"cost over the iterations", "iteration [-]", "cost ½ Σ r² [-]", {accepted, rejected},
+                    "set logscale y\nset format y '%.0e'" + tics, 640, 380});
+}
+
+}  // namespace
+
+KindReport CalibrateReport(const fs::path& folder, const Study& study, const Json& summary) {
   KindReport report;
-  if (summary.empty()) report.missing.push_back("summary.json (the run did not finish)");
-  report.body = "<h2>Inputs</h2>\n" + InputsHtml(study);
+  const CalibrateDefinition* definition = study.calibrate.get();
+  const Json c = summary.value("calibrate", Json::object());
+  const bool have_result = !c.empty();
+  if (!have_result)
+    report.missing.push_back("summary.json (the fit did not finish: no estimates, uncertainties, correlations, fit statistics or verdicts)");
+  const std::optional<std::string> traces_text = ReadText(folder / "traces.csv");
+  if (!traces_text) report.missing.push_back("traces.csv (no measured-against-simulated and no residual plots)");
+  const bool fit_ok = summary.value("status", std::string()) == "ok";
+  const bool calibrated = fs::exists(folder / "calibrated.yaml");
+  if (!calibrated && (!have_result || fit_ok)) report.missing.push_back("calibrated.yaml (no simulate study of the calibrated model)");
+
+  std::string& body = report.body;
+  body += "<h2>Verdicts</h2>\n";
+  if (have_result) {
+    body += ChecksHtml(CalibrateChecks(c));
+    if (calibrated)
+      body += "<p>The calibrated model: <code>calibrated.yaml</code> in this folder, a simulate study with the fitted "
+              "values (<code>tdb run calibrated.yaml</code>).</p>\n";
+  } else {
+    body += "<p>No verdicts: the run wrote no summary.json.</p>\n";
+  }
+
+  if (have_result) {
+    body += "<h2>Estimates</h2>\n<p>Standard errors from the Ceres covariance scaled by s²; the 95 % interval is "
+            "±1.96 SE, multiplicative (× / ÷ exp(1.96 SE of ln)) for a log-scaled key. They assume independent Gaussian "
+            "residuals and a model linear over the interval.</p>\n" +
+            EstimatesHtml(c, definition) + OffsetsHtml(c);
+    body += "<h2>Correlation matrix</h2>\n" + CorrelationHtml(c);
+    body += "<h2>Identifiability</h2>\n" + IdentifiabilityHtml(c);
+  }
+
+  std::vector<std::string> trace_svgs, residual_svgs;
+  if (traces_text) {
+    const std::vector<TraceSeries> traces = ParseTraces(*traces_text);
+    for (const std::string& channel : Channels(traces)) {
+      std::vector<TraceSeries> of_channel;
+      for (const TraceSeries& trace : traces)
+        if (trace.channel == channel) of_channel.push_back(trace);
+      trace_svgs.push_back(TracePlot(channel, of_channel, c));
+      bool fitted = false;
+      for (const TraceSeries& trace : of_channel)
+        for (double t : trace.t) fitted = fitted || SeriesTerm(definition, trace.drop, channel, t);
+      if (fitted) residual_svgs.push_back(ResidualPlot(channel, of_channel, c, definition));
+    }
+    body += "<h2>Measured and simulated</h2>\n<p>Per channel, every drop in its colour: points the recording (less "
+            "the fitted sensor offset), solid the model at the estimate, dotted the model at the start values.</p>\n" +
+            PlotsHtml(trace_svgs);
+  }
+  if (have_result || !residual_svgs.empty()) {
+    body += "<h2>Residuals</h2>\n";
+    if (!residual_svgs.empty())
+      body += "<p>Over the fitted windows: about 95 % of the points within ±2 σ, with no pattern in time, is a model "
+              "that explains the recording to its noise.</p>\n" + PlotsHtml(residual_svgs);
+    if (have_result) body += ResidualTableHtml(c);
+  }
+  if (have_result && !c.value("features", Json::array()).empty()) body += "<h2>Features</h2>\n" + FeaturesHtml(c);
+
+  std::vector<std::string> cost_svgs;
+  if (have_result) {
+    if (!c.value("history", Json::array()).empty()) cost_svgs.push_back(CostPlot(c));
+    // one plot alone in its row would stretch to the page width: held at its drawn size
+    body += "<h2>Fit statistics</h2>\n" + FitStatisticsHtml(c, definition) + "<div style=\"max-width:660px\">" +
+            PlotsHtml(cost_svgs) + "</div>\n";
+  }
+  report.plots = static_cast<int>(trace_svgs.size() + residual_svgs.size() + cost_svgs.size());
+
+  if (definition) body += "<h2>What the study fits</h2>\n" + ProblemHtml(*definition);
+  body += "<h2>Inputs</h2>\n<p>The base model: every key of the effective study, SI units. The fit replaces the fitted keys "
+          "(starting from their <code>initial</code> values) and each drop applies its scenario on top. Highlighted "
+          "rows differ from the default.</p>\n" +
+          InputsHtml(study);
   return report;
 }
 

@@ -217,7 +217,14 @@ SolverOutcome MinimizeWithIpopt(EvaluationCache& cache, const SearchSpace& space
   ipopt_options->SetStringValue("sb", "yes");
   ipopt_options->SetStringValue("hessian_approximation", "limited-memory");
   ipopt_options->SetNumericValue("tol", options.ipopt_tolerance);
-  ipopt_options->SetNumericValue("acceptable_tol", options.ipopt_acceptable_tolerance);
+  // A noisy objective (a simulation at a relative tolerance) gives central differences an error of about
+  // noise^(2/3) at the step cbrt(noise): Ipopt cannot bring the KKT error below that, and would iterate on the
+  // noise until its budget ends. Accept a point whose KKT error is within a decade of that floor once the
+  // objective has stopped changing (ftol_rel) for a few iterations.
+  const double gradient_noise = std::pow(std::max(cache.evaluator().RelativeNoise(), 0.0), 2.0 / 3.0);
+  ipopt_options->SetNumericValue("acceptable_tol", std::max(options.ipopt_acceptable_tolerance, 10 * gradient_noise));
+  ipopt_options->SetIntegerValue("acceptable_iter", 5);
+  if (options.ftol_rel > 0) ipopt_options->SetNumericValue("acceptable_obj_change_tol", options.ftol_rel);
   ipopt_options->SetNumericValue("constr_viol_tol", options.feasibility_tolerance);
   ipopt_options->SetNumericValue("acceptable_constr_viol_tol", options.feasibility_tolerance);
   ipopt_options->SetIntegerValue("max_iter", options.ipopt_max_iterations);

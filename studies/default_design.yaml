@@ -13,16 +13,29 @@
 # Where the numbers come from:
 #   the base design (every model section): the paper's Tables 1-2 and MODEL.md §9, as paper_3000rpm.yaml
 #   scenarios: the paper's two drop cases (§3, cases 1 and 2), 1 s each (its Figure 6)
-#   design bounds: clearance 0.15-0.5 mm around the paper's 0.3 mm (Table 1); support stiffness a decade each
-#     side of MODEL.md §9's 8.335e8 N/m, damping 1e3-5e4 N*s/m around its 5e3; friction 0.05-0.3 around the
-#     paper's 0.15 (dry steel on steel to a solid-lubricated contact)
+#   design bounds, each a limit of the machine rather than a search window (reviewed; the optimum sits on all
+#   four, and each is where a designer would stop):
+#     radial clearance >= 0.15 mm: the TDB clearance must stay above the rotor's excursion in levitated
+#       operation (AMB control tolerance, runout, the journal's thermal growth); 0.15 mm is about 0.8 per mille
+#       of the 190 mm journal, the tight end of practice (the paper has 0.3 mm, Table 1); <= 0.5 mm keeps the
+#       TDB inside the usual half of an AMB air gap
+#     support stiffness 1e8..8e9 N/m (log): a decade each side of MODEL.md §9's 8.335e8 N/m; 1e8 N/m is a soft
+#       damped mount (elastomer or tolerance ring); softer ones sag and let the rotor's excursion (clearance
+#       + support deflection: 0.37 mm at the optimum) approach the AMB air gap
+#     support damping 1e3..5e4 N*s/m (log): around MODEL.md §9's 5e3; 5e4 N*s/m is about what an elastomer or
+#       squeeze-film mount of this size gives
+#     friction 0.05..0.3: 0.05 is a solid-lubricated (MoS2/PTFE-coated) sleeve, the lowest that lasts; 0.3 dry
+#       steel on steel (the paper's 0.15, Table 1)
 #   temperature limit 60 K: a margin over the paper design's ~48 K that keeps the grease below ~80 degC
-#   optimizer: LN_COBYLA (derivative-free, handles the temperature constraint natively), xtol_rel 1e-3: measured
-#     on the 2-core machine it converges (NLOPT_XTOL_REACHED) after 62 designs in 8-15 s wall (each design = two
-#     1 s drops run in parallel, ~0.12-0.25 s); budget 100 designs / 55 s as a safety net
-# Result (measured): the optimum sits at the box corner of small clearance, soft and well-damped support, low
-#   friction; peak radial force 485 kN -> 22 kN at 6000 r/min (the worse drop), objective -95 %; the inner-ring
-#   temperature limit stays inactive (48 K -> 8 K).
+#   optimizer: LN_COBYLA (derivative-free, handles the temperature constraint natively), xtol_rel 1e-3;
+#     budget 100 designs / 55 s as a safety net (each design = two 1 s drops run in parallel, ~0.1-0.25 s)
+# Result (measured, `tdb run studies/default_design.yaml`; `tdb bench --optimize` times it): converges after
+#   62 designs; the optimum is the corner of small clearance, soft and well-damped support, low friction. The
+#   soft support puts the rotor-on-TDB natural frequency sqrt(K_eff/m_r) near 1700 r/min, below both drops:
+#   both whip (the report flags the whirl state for review) but gently, the whirl held near that low natural
+#   frequency: peak radial force 485 kN -> 22 kN at 6000 r/min (the worse drop), objective -95 %, inner ring
+#   48 K -> 8 K (the temperature limit stays inactive). NLopt global (GN_DIRECT_L, GN_ISRES) and Ipopt find
+#   the same corner (README, Optimization).
 
 study:
   name: default_design

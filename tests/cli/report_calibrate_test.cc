@@ -1,0 +1,270 @@
+// The design-review report of a calibrate run, on a small synthetic fit (1 drop of 40 ms, contact.kappa and
+// tdb.support.axial_stiffness, a fitted z sensor offset): well formed and self-contained, its sections, five
+// labelled SVG plots (measured against simulated and residuals per channel, the cost history), the estimates
+// with their standard errors, a p x p correlation matrix with 1 on its diagonal, verdicts that follow the
+// summary, and the reports of interrupted runs, which say what is missing.
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "calibration/synthetic_data.h"
+#include "cli/report.h"
+#include "cli/study_schema.h"
+#include "tests/cli/cli_test_support.h"
+#include "tests/cli/report_test_support.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::Not;
+using tdb_test::Count;
+using tdb_test::Read;
+using tdb_test::Write;
+
+// a 40 ms drop of the default model (the truth: contact.kappa 0.1 s/m, tdb.support.axial_stiffness 1e9 N/m)
+// with sensor noise and a 2 um bias on z, written in SI
+std::string SyntheticCsv() {
+  tdb::SimulationOptions options;
+  options.duration = 0.04;
+  options.output_interval = 1e-4;
+  options.relative_tolerance = 1e-6;
+  tdb::calibration::SyntheticDropOptions synthetic;
+  synthetic.sample_rate = 10e3;
+  synthetic.channels = {{"z", 1e-6, 2e-6}, {"axial_force", 200.0, 0.0}};
+  synthetic.seed = 7;
+  const tdb::calibration::SyntheticDropResult result =
+      tdb::calibration::GenerateSyntheticDrop(tdb::ModelParameters{}, options, synthetic);
+  EXPECT_TRUE(result.ok) << result.message;
+  std::string csv = "# SYNTHETIC: default model, seed 7\ntime,z,Fa\n";
+  const auto* z = result.drop.Find("z");
+  const auto* force = result.drop.Find("axial_force");
+  for (std::size_t i = 0; i < z->times.size(); ++i)
+    csv += tdb::cli::FormatNumber(z->times[i]) + "," + tdb::cli::FormatNumber(z->values[i]) + "," +
+           tdb::cli::FormatNumber(force->values[i]) + "\n";
+  return csv;
+}
+
+constexpr char kStudy[] =
+    "study: {name: small_calibration, kind: calibrate}\n"
+    "simulation: {duration: 40 ms, relative_tolerance: 1e-6}\n"
+    "calibrate:\n"
+    "  drops:\n"
+    "    - file: drop.csv\n"
+    "      columns: {t: {column: time, unit: s}, z: {column: z, unit: m}, axial_force: {column: Fa, unit: N}}\n"
+    "  parameters:\n"
+    "    - {key: contact.kappa, lower: 0.01 s/m, upper: 1 s/m, initial: 0.2 s/m}\n"
+    "    - {key: tdb.support.axial_stiffness, lower: 1e8 N/m, upper: 1e10 N/m, initial: 2e9 N/m, scale: log}\n"
+    "  time_series:\n"
+    "    - {channel: z, sigma: 1 um, until: 40 ms, estimate_offset: true}\n"
+    "    - {channel: axial_force, sigma: 200 N, until: 40 ms}\n"
+    "  max_iterations: 30\n";
+
+class ReportCalibrateTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    char pattern[] = "/tmp/tdb_report_calibrate_test.XXXXXX";
+    ASSERT_NE(mkdtemp(pattern), nullptr);
+    root_ = pattern;
+    Write(root_ / "drop.csv", SyntheticCsv());
+    Write(root_ / "s.yaml", kStudy);
+    const tdb_test::Outcome run = tdb_test::RunTdb(root_, {"run", "s.yaml", "-o", "run", "--quiet", "--no-report"});
+    ASSERT_EQ(run.status, 0) << run.err << run.out;
+    run_ = root_ / "run";
+    summary_ = nlohmann::json::parse(Read(run_ / "summary.json"));
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+
+  // A copy of the run's folder holding only `files`.
+  static fs::path PartialCopy(const std::string& name, const std::vector<std::string>& files) {
+    const fs::path folder = root_ / name;
+    fs::create_directories(folder);
+    for (const std::string& file : files) fs::copy_file(run_ / file, folder / file, fs::copy_options::overwrite_existing);
+    return folder;
+  }
+
+  static fs::path root_, run_;
+  static nlohmann::json summary_;
+};
+fs::path ReportCalibrateTest::root_, ReportCalibrateTest::run_;
+nlohmann::json ReportCalibrateTest::summary_;
+
+// The report's way of writing a number in a table (report_html.h: 4 significant digits).
+std::string Number(double value) { return fmt::format("{:.4g}", value); }
+
+// The <tr> of a table row whose first cell is `first`, "" when there is none.
+std::string Row(const std::string& html, const std::string& first) {
+  const std::size_t at = html.find("<tr><td>" + first + "</td>");
+  if (at == std::string::npos) return "";
+  return html.substr(at, html.find("</tr>", at) - at);
+}
+
+// The contents of the <td> cells of a row.
+std::vector<std::string> Cells(const std::string& row) {
+  std::vector<std::string> cells;
+  const std::regex cell(R"(<td[^>]*>(.*?)</td>)");
+  for (auto it = std::sregex_iterator(row.begin(), row.end(), cell); it != std::sregex_iterator(); ++it)
+    cells.push_back((*it)[1].str());
+  return cells;
+}
+
+// A number as the report wrote it, near `expected`.
+void ExpectNear(const std::string& text, double expected, double tolerance, const std::string& what) {
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  ASSERT_NE(end, text.c_str()) << what << ": '" << text << "' is not a number";
+  EXPECT_NEAR(value, expected, tolerance) << what << ": '" << text << "'";
+}
+
+TEST_F(ReportCalibrateTest, IsWellFormedSelfContainedAndHasItsSections) {
+  const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(run_);
+  EXPECT_TRUE(outcome.missing.empty());
+  const std::string html = Read(outcome.path);
+  tdb_test::ExpectWellFormedAndSelfContained(html);
+  tdb_test::ExpectSections(html, {"Verdicts", "Estimates", "Correlation matrix", "Identifiability", "Measured and simulated",
+                                  "Residuals", "Fit statistics", "What the study fits", "Inputs", "Provenance"});
+  EXPECT_THAT(html, Not(HasSubstr("This run is incomplete")));
+  // the verdicts of the review, a sensor offset, the residual RMS per term, the calibrated study
+  for (const char* check : {"residual RMS of z", "residual RMS of axial_force", "estimates on a bound", "strongest correlation",
+                            "identifiability", "largest relative standard error"})
+    EXPECT_THAT(html, HasSubstr("<td>" + std::string(check) + "</td>")) << check;
+  EXPECT_THAT(html, HasSubstr("Sensor offsets fitted"));
+  EXPECT_THAT(html, HasSubstr("calibrated.yaml"));
+  EXPECT_THAT(html, HasSubstr("SHA-256"));
+}
+
+TEST_F(ReportCalibrateTest, HasFivePlotsEachAValidLightSvgWithLabelledAxes) {
+  const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(run_);
+  EXPECT_EQ(outcome.plots, 5);
+  const std::string html = Read(outcome.path);
+  const std::vector<std::string> svgs = tdb_test::SvgElements(html);
+  ASSERT_EQ(svgs.size(), 5u);
+  // measured against simulated per channel, the residuals per channel (σ on the left, the unit on the right),
+  // the cost history
+  const std::vector<std::vector<std::string>> labels = {
+      {"t [ms]", "z [µm]", "measured − fitted offset", "simulated, fitted"},
+      {"t [ms]", "axial_force [kN]", "measured", "simulated, start values"},
+      {"t [ms]", "(simulated − measured) / σ [-]", "simulated − measured [µm]"},
+      {"t [ms]", "(simulated − measured) / σ [-]", "simulated − measured [N]"},
+      {"iteration [-]", "cost ½ Σ r² [-]"}};
+  for (std::size_t i = 0; i < svgs.size(); ++i) {
+    tdb_test::ExpectValidSvgWithLabels(svgs[i], labels[i]);
+    EXPECT_LT(svgs[i].size(), 300000u) << "plot " << i;
+  }
+}
+
+TEST_F(ReportCalibrateTest, ParameterTableShowsEachEstimateWithItsStandardErrorAndInterval) {
+  const std::string html = Read(tdb::cli::BuildReport(run_).path);
+  const nlohmann::json& estimates = summary_["calibrate"]["estimates"];
+  ASSERT_EQ(estimates.size(), 2u);
+  for (const nlohmann::json& e : estimates) {
+    const std::string key = e["key"];
+    const std::vector<std::string> cells = Cells(Row(html, key));
+    // parameter, unit, start, fitted, standard error, 95 % interval, relative SE, bounds, scale, flags
+    ASSERT_EQ(cells.size(), 10u) << key;
+    const double value = e["value"], se = e["standard_error"], initial = e["initial"];
+    EXPECT_GT(se, 0.0) << key;
+    EXPECT_EQ(cells[1], e["unit"].get<std::string>()) << key;
+    EXPECT_EQ(cells[2], Number(initial)) << key;
+    EXPECT_THAT(cells[3], ::testing::StartsWith("<b>")) << "the estimate in bold";
+    EXPECT_THAT(cells[3], ::testing::EndsWith("</b>"));
+    ExpectNear(cells[3].substr(3), value, 5e-4 * std::abs(value), key + " fitted");
+    EXPECT_EQ(cells[4], Number(se)) << key;
+    // the 95 % interval: ±1.96 SE, multiplicative for the log-scaled stiffness; written finely enough that its
+    // ends differ from the estimate
+    const bool log_scale = e["log_scale"];
+    const double low = log_scale ? value * std::exp(-1.959964 * e["log_standard_error"].get<double>()) : value - 1.959964 * se;
+    const double high = log_scale ? value * std::exp(1.959964 * e["log_standard_error"].get<double>()) : value + 1.959964 * se;
+    const std::size_t dots = cells[5].find(" … ");
+    ASSERT_NE(dots, std::string::npos) << cells[5];
+    ExpectNear(cells[5].substr(0, dots), low, 0.05 * (value - low), key + " interval low");
+    ExpectNear(cells[5].substr(dots + 5), high, 0.05 * (high - value), key + " interval high");
+    EXPECT_EQ(cells[8], log_scale ? "log" : "linear") << key;
+    EXPECT_EQ(cells[9], "none") << key << ": no flag on a good fit";
+  }
+}
+
+TEST_F(ReportCalibrateTest, CorrelationMatrixHasPByPCellsWithOneOnTheDiagonal) {
+  const std::string html = Read(tdb::cli::BuildReport(run_).path);
+  const int p = summary_["calibrate"]["fitted_count"];
+  ASSERT_EQ(p, 3);  // two parameters and the z offset
+  EXPECT_EQ(Count(html, "<td class=\"corr"), p * p);
+  EXPECT_EQ(Count(html, "<td class=\"corr diag\""), p);
+  const std::regex diagonal(R"(<td class="corr diag"[^>]*>([^<]*)</td>)");
+  int ones = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), diagonal); it != std::sregex_iterator(); ++it) {
+    EXPECT_EQ((*it)[1].str(), "1.00");
+    ++ones;
+  }
+  EXPECT_EQ(ones, p);
+  // the row labels are the fitted quantities
+  EXPECT_THAT(html, HasSubstr("<th>1 contact.kappa</th>"));
+  EXPECT_THAT(html, HasSubstr("<th>3 offset z"));
+}
+
+TEST_F(ReportCalibrateTest, VerdictsFollowTheSummary) {
+  // the fit of synthetic data at its own noise: converged, residuals at about 1 sigma, nothing on a bound
+  const std::string html = Read(tdb::cli::BuildReport(run_).path);
+  EXPECT_THAT(Row(html, "fit"), HasSubstr("class=\"pass\""));
+  EXPECT_THAT(Row(html, "residual RMS of z"), HasSubstr("class=\"pass\""));
+  EXPECT_THAT(Row(html, "estimates on a bound"), HasSubstr("class=\"pass\""));
+
+  // the same run with an estimate on its bound, a strong correlation and a residual far above its sigma
+  const fs::path edited = PartialCopy("edited", {"study.yaml", "traces.csv", "calibrated.yaml"});
+  nlohmann::json summary = summary_;
+  nlohmann::json& c = summary["calibrate"];
+  c["estimates"][0]["at_bound"] = true;
+  c["correlation"]["matrix"][0][1] = 0.99;
+  c["correlation"]["matrix"][1][0] = 0.99;
+  c["residual_rms"][1]["normalized_rms"] = 8.0;
+  c["status"] = "no_convergence";
+  Write(edited / "summary.json", summary.dump());
+  const std::string review = Read(tdb::cli::BuildReport(edited).path);
+  EXPECT_THAT(Row(review, "fit"), HasSubstr("class=\"review\""));
+  EXPECT_THAT(Row(review, "estimates on a bound"), HasSubstr("class=\"review\""));
+  EXPECT_THAT(Row(review, "estimates on a bound"), HasSubstr("contact.kappa"));
+  EXPECT_THAT(Row(review, "strongest correlation"), HasSubstr("class=\"review\""));
+  EXPECT_THAT(Row(review, "strongest correlation"), HasSubstr("+0.990"));
+  EXPECT_THAT(Row(review, "residual RMS of axial_force"), HasSubstr("class=\"fail\""));
+  EXPECT_THAT(Row(review, "contact.kappa"), HasSubstr("at a bound"));
+}
+
+TEST_F(ReportCalibrateTest, AnInterruptedRunGetsAReportThatSaysWhatIsMissing) {
+  const fs::path partial = PartialCopy("partial", {"study.yaml"});
+  const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(partial);
+  ASSERT_EQ(outcome.missing.size(), 3u);
+  EXPECT_EQ(outcome.plots, 0);
+  const std::string html = Read(outcome.path);
+  tdb_test::ExpectWellFormedAndSelfContained(html);
+  EXPECT_THAT(html, HasSubstr("This run is incomplete"));
+  for (const char* file : {"summary.json", "traces.csv", "calibrated.yaml"}) EXPECT_THAT(html, HasSubstr("<li>" + std::string(file))) << file;
+  EXPECT_EQ(Count(html, "<svg"), 0);
+  // what the study asks is still there: the fitted keys with their bounds, the data file, the inputs
+  tdb_test::ExpectSections(html, {"Verdicts", "What the study fits", "Inputs", "Provenance"});
+  EXPECT_THAT(html, Not(HasSubstr("<h2>Estimates")));
+  EXPECT_THAT(html, HasSubstr("<tr><td>contact.kappa</td><td class=\"num\">0.01</td><td class=\"num\">0.2</td><td class=\"num\">1</td>"));
+  EXPECT_THAT(html, HasSubstr("<tr><td>tdb.support.axial_stiffness</td>"));
+  EXPECT_THAT(html, HasSubstr((root_ / "drop.csv").string()));
+}
+
+TEST_F(ReportCalibrateTest, ARunWithoutTracesStillShowsTheEstimates) {
+  const fs::path partial = PartialCopy("no_traces", {"study.yaml", "summary.json", "calibrated.yaml"});
+  const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(partial);
+  ASSERT_EQ(outcome.missing.size(), 1u);
+  EXPECT_THAT(outcome.missing[0], HasSubstr("traces.csv"));
+  EXPECT_EQ(outcome.plots, 1);  // the cost history only
+  const std::string html = Read(outcome.path);
+  EXPECT_EQ(Count(html, "<svg"), 1);
+  tdb_test::ExpectSections(html, {"Estimates", "Correlation matrix", "Residuals", "Fit statistics"});
+  EXPECT_THAT(html, Not(HasSubstr("<h2>Measured and simulated")));
+}
+
+}  // namespace
