@@ -192,8 +192,19 @@ std::string InputsHtml(const Study& study) {
   std::string html = "<table class=\"inputs\"><tr><th>key</th><th>value</th><th>unit</th><th>source</th></tr>\n";
   for (const KeySpec& spec : ModelKeys()) {
     const KeyValue value = spec.get(study.parameters);
-    const bool user = value != spec.Default();
-    const std::string source = user ? "study (differs from the default)" : "default: " + spec.meaning;
+    // the effective study holds derived defaults as numbers: a value its rule gives again is the default's
+    bool derived = false;
+    if (!spec.derived.empty() && value) {
+      StudyParameters unset = study.parameters;
+      spec.set(unset, std::nullopt);
+      unset.model = ResolveDerivedDefaults(unset.model);
+      const KeyValue rederived = spec.get(unset);
+      derived = rederived && std::abs(*rederived - *value) <= 1e-12 * std::abs(*value);
+    }
+    const bool user = value != spec.Default() && !derived;
+    const std::string source = user ? "study (differs from the default)"
+                               : derived ? "derived: " + spec.derived
+                                         : "default: " + spec.meaning;
     html += fmt::format("<tr{}><td>{}</td><td class=\"num\">{}</td><td>{}</td><td class=\"note\">{}</td></tr>\n",
                         user ? " class=\"user\"" : "", Escape(spec.key), Escape(FormatValue(spec, value)),
                         Escape(std::string(spec.SiUnit())), Escape(source));

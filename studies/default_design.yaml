@@ -34,8 +34,8 @@
 #   soft support puts the rotor-on-TDB natural frequency sqrt(K_eff/m_r) near 1700 r/min, below both drops:
 #   both whip (the report flags the whirl state for review) but gently, the whirl held near that low natural
 #   frequency: peak radial force 485 kN -> 22 kN at 6000 r/min (the worse drop), objective -95 %, inner ring
-#   48 K -> 8 K (the temperature limit stays inactive). NLopt global (GN_DIRECT_L, GN_ISRES) and Ipopt find
-#   the same corner (README, Optimization).
+#   48 K -> 8 K (the temperature limit stays inactive). Ipopt and the global GN_DIRECT_L find the same corner
+#   (145 and 300 designs; README, Optimization).
 
 study:
   name: default_design
