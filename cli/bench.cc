@@ -27,6 +27,26 @@ struct Spread {
   double median = 0, min = 0, max = 0;
 };
 
+// A fresh temporary folder for one benchmarked run (nothing to reuse, every file written), removed afterwards.
+class ScratchRunFolder {
+ public:
+  ScratchRunFolder() {
+    std::string pattern = (std::filesystem::temp_directory_path() / "tdb_bench.XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr) throw OutputError(pattern + ": cannot create a temporary folder");
+    path_ = pattern;
+  }
+  ~ScratchRunFolder() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  ScratchRunFolder(const ScratchRunFolder&) = delete;
+  ScratchRunFolder& operator=(const ScratchRunFolder&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
 Spread SpreadOf(std::vector<double> values) {
   if (values.empty()) return {};
   std::sort(values.begin(), values.end());
@@ -127,35 +147,25 @@ Study WaterfallBenchStudy(const std::string& path) {
 }
 
 WaterfallBenchRun RunWaterfallBenchOnce(const Study& study, int threads) {
-  // a fresh folder each time: nothing to reuse
-  std::string pattern = (std::filesystem::temp_directory_path() / "tdb_bench.XXXXXX").string();
-  if (::mkdtemp(pattern.data()) == nullptr) throw OutputError(pattern + ": cannot create a temporary folder");
-  const std::filesystem::path folder = pattern;
+  const ScratchRunFolder scratch;
+  const std::filesystem::path& folder = scratch.path();
   WaterfallBenchRun run;
   run.threads = threads;
-  try {
-    const auto start = std::chrono::steady_clock::now();
-    WriteEffectiveStudy(folder, study);
-    SweepRunOptions options;
-    options.threads = threads;
-    const SweepRunOutcome outcome = RunSweep(study, folder, options);
-    run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    run.ok = outcome.ok;
-    run.message = outcome.message;
-    run.extra_drops = outcome.extra_drops;
-    run.extra_unused = outcome.extra_unused;
-    const nlohmann::json summary = nlohmann::json::parse(outcome.summary_json);
-    for (const nlohmann::json& c : summary["cases"])
-      if (c["metrics"]["solver"]["wall_time_s"].is_number())
-        run.case_time_s += c["metrics"]["solver"]["wall_time_s"].get<double>();
-    run.summary = WithoutWallTimes(outcome.summary_json);
-  } catch (...) {
-    std::error_code error;
-    std::filesystem::remove_all(folder, error);
-    throw;
-  }
-  std::error_code error;
-  std::filesystem::remove_all(folder, error);
+  const auto start = std::chrono::steady_clock::now();
+  WriteEffectiveStudy(folder, study);
+  SweepRunOptions options;
+  options.threads = threads;
+  const SweepRunOutcome outcome = RunSweep(study, folder, options);
+  run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  run.ok = outcome.ok;
+  run.message = outcome.message;
+  run.extra_drops = outcome.extra_drops;
+  run.extra_unused = outcome.extra_unused;
+  const nlohmann::json summary = nlohmann::json::parse(outcome.summary_json);
+  for (const nlohmann::json& c : summary["cases"])
+    if (c["metrics"]["solver"]["wall_time_s"].is_number())
+      run.case_time_s += c["metrics"]["solver"]["wall_time_s"].get<double>();
+  run.summary = WithoutWallTimes(outcome.summary_json);
   return run;
 }
 
@@ -210,35 +220,26 @@ Study OptimizeBenchStudy(const std::string& path) {
 }
 
 OptimizeBenchRun RunOptimizeBenchOnce(const Study& study, int threads) {
-  std::string pattern = (std::filesystem::temp_directory_path() / "tdb_bench.XXXXXX").string();
-  if (::mkdtemp(pattern.data()) == nullptr) throw OutputError(pattern + ": cannot create a temporary folder");
-  const std::filesystem::path folder = pattern;
+  const ScratchRunFolder scratch;
+  const std::filesystem::path& folder = scratch.path();
   OptimizeBenchRun run;
-  try {
-    const auto start = std::chrono::steady_clock::now();
-    WriteEffectiveStudy(folder, study);
-    OptimizeRunOptions options;
-    options.threads = threads;
-    options.quiet = true;
-    const OptimizeRunOutcome outcome = RunOptimize(study, folder, options);
-    run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    run.ok = outcome.exit_code == 0;
-    run.message = outcome.brief;
-    std::ifstream in(folder / "summary.json");
-    const nlohmann::json o = nlohmann::json::parse(in)["optimize"];
-    run.status = o.value("status", std::string("?"));
-    run.optimizer_time_s = o.value("wall_time_s", 0.0);
-    run.evaluations = o.value("evaluations", 0);
-    run.simulations = o.value("simulations", 0);
-    run.objective = o["optimum"].value("objective", std::nan(""));
-    run.optimum = o["optimum"]["x"].dump();
-  } catch (...) {
-    std::error_code error;
-    std::filesystem::remove_all(folder, error);
-    throw;
-  }
-  std::error_code error;
-  std::filesystem::remove_all(folder, error);
+  const auto start = std::chrono::steady_clock::now();
+  WriteEffectiveStudy(folder, study);
+  OptimizeRunOptions options;
+  options.threads = threads;
+  options.quiet = true;
+  const OptimizeRunOutcome outcome = RunOptimize(study, folder, options);
+  run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  run.ok = outcome.exit_code == 0;
+  run.message = outcome.brief;
+  std::ifstream in(folder / "summary.json");
+  const nlohmann::json o = nlohmann::json::parse(in)["optimize"];
+  run.status = o.value("status", std::string("?"));
+  run.optimizer_time_s = o.value("wall_time_s", 0.0);
+  run.evaluations = o.value("evaluations", 0);
+  run.simulations = o.value("simulations", 0);
+  run.objective = o["optimum"].value("objective", std::nan(""));
+  run.optimum = o["optimum"]["x"].dump();
   return run;
 }
 

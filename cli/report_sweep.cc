@@ -201,7 +201,7 @@ std::string CaseList(const std::vector<std::size_t>& indices, std::size_t count)
 
 std::string StateText(const std::string& state) { return state.empty() ? "n/a" : state; }
 
-// ---- lines along the drop speed (as cli/sweep.cc groups them): one for a 1-D sweep over drop speed, one per
+// ---- lines along the drop speed (cli/sweep.h DropSpeedLines): one for a 1-D sweep over drop speed, one per
 // value of the other key for a 2-D grid; none when the drop speed is not swept
 
 struct Line {
@@ -211,29 +211,10 @@ struct Line {
   std::string Name() const { return fixed ? fixed->first + " = " + ValueText(fixed->first, fixed->second) : ""; }
 };
 
-std::vector<Line> DropSpeedLines(const Study& study, const std::vector<CaseData>& cases, const Json& summary) {
-  const std::vector<SweepParameter>& parameters = study.sweep.parameters;
+std::vector<Line> DropSpeedLines(const Study& study, const Json& summary) {
   std::vector<Line> lines;
-  const auto drop = std::find_if(parameters.begin(), parameters.end(),
-                                 [](const SweepParameter& p) { return p.key == kDropSpeedKey; });
-  if (drop == parameters.end()) return lines;
-  if (parameters.size() == 1) {
-    lines.emplace_back();
-    for (const CaseData& c : cases) lines.back().cases.push_back(c.index);
-  } else {
-    const SweepParameter& other = parameters[drop == parameters.begin() ? 1 : 0];
-    for (const double value : other.values) {
-      Line line;
-      line.fixed = std::make_pair(other.key, value);
-      for (const CaseData& c : cases)
-        if (c.Value(other.key) == value) line.cases.push_back(c.index);
-      lines.push_back(std::move(line));
-    }
-  }
-  for (Line& line : lines)
-    std::stable_sort(line.cases.begin(), line.cases.end(), [&](std::size_t a, std::size_t b) {
-      return cases[a].Value(kDropSpeedKey) < cases[b].Value(kDropSpeedKey);
-    });
+  for (DropSpeedLine& line : tdb::cli::DropSpeedLines(study, SweepCases(study)))
+    lines.push_back({std::move(line.fixed), std::move(line.cases), Json::object()});
   // the run's results: at the top of "sweep" for one line, in "sweep.lines" (same order) for a 2-D grid
   const Json sweep = summary.value("sweep", Json::object());
   if (lines.size() == 1 && !lines.front().fixed && sweep.contains("limit_speed_note")) {
@@ -803,7 +784,7 @@ std::vector<std::string> SweepPlots(const Study& study, const std::vector<CaseDa
 KindReport SweepReport(const fs::path& folder, const Study& study, const Json& summary) {
   KindReport report;
   const std::vector<CaseData> cases = ReadCases(folder, study, summary);
-  const std::vector<Line> lines = DropSpeedLines(study, cases, summary);
+  const std::vector<Line> lines = DropSpeedLines(study, summary);
   std::vector<LimitSpeed> limits;
   for (const Line& line : lines) limits.push_back(LimitSpeedOf(line, cases));
 

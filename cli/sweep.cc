@@ -204,12 +204,7 @@ std::string WhirlStateOf(const Json& record) { return TextOf(Field(Field(record,
 
 // ---- the drop-speed axis
 
-// The cases with one value of the other key of a 2-D grid (or all cases of a 1-D grid), along increasing drop
-// speed.
-struct Line {
-  std::optional<std::pair<std::string, double>> fixed;  // the other key and its value (2-D only)
-  std::vector<std::size_t> cases;
-};
+using Line = DropSpeedLine;
 
 double DropSpeedOf(const SweepCase& c) {
   for (const auto& [key, value] : c.overrides)
@@ -217,7 +212,7 @@ double DropSpeedOf(const SweepCase& c) {
   return c.study.parameters.model.rotor.drop_speed;
 }
 
-std::vector<Line> DropSpeedLines(const Study& study, const std::vector<SweepCase>& cases) {
+std::vector<Line> LinesAlongDropSpeed(const Study& study, const std::vector<SweepCase>& cases) {
   const std::vector<SweepParameter>& parameters = study.sweep.parameters;
   std::vector<Line> lines;
   const auto drop = std::find_if(parameters.begin(), parameters.end(),
@@ -636,7 +631,7 @@ SweepRunOutcome SweepRunner::Run() {
   RunCases();
 
   // the first step from synchronous whirl to whip along each line, then the bisection between its drops
-  lines_ = DropSpeedLines(study_, cases_);
+  lines_ = LinesAlongDropSpeed(study_, cases_);
   std::vector<Search> searches;
   std::vector<int> search_of_line(lines_.size(), -1);
   for (std::size_t l = 0; l < lines_.size(); ++l) {
@@ -755,6 +750,10 @@ SweepRunOutcome SweepRunner::Run() {
 }
 
 }  // namespace
+
+std::vector<DropSpeedLine> DropSpeedLines(const Study& sweep, const std::vector<SweepCase>& cases) {
+  return LinesAlongDropSpeed(sweep, cases);
+}
 
 std::string CaseFolderName(std::size_t index, std::size_t count) {
   std::size_t digits = 3;

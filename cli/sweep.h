@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -38,6 +39,15 @@ struct SweepCase {
 
 // The cases of a sweep study in grid order.
 std::vector<SweepCase> SweepCases(const Study& sweep);
+
+// The cases with one value of the other key of a 2-D grid (or all cases of a 1-D grid), by increasing drop
+// speed: the lines along which the limit speed is searched and the waterfall drawn. None when the drop speed
+// is not swept.
+struct DropSpeedLine {
+  std::optional<std::pair<std::string, double>> fixed;  // the other key and its value (2-D only)
+  std::vector<std::size_t> cases;                       // indices into `cases`
+};
+std::vector<DropSpeedLine> DropSpeedLines(const Study& sweep, const std::vector<SweepCase>& cases);
 
 // One drop of a sweep study: the base case with `overrides` applied, as a simulate study.
 Study DropStudy(const Study& sweep, const Overrides& overrides, const std::string& name,

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/cli/cli_test_support.h"
+#include "tests/cli/synthetic_drop_csv.h"
 #include <nlohmann/json.hpp>
 
 #include "calibration/synthetic_data.h"
@@ -154,30 +155,9 @@ TEST_F(CalibrateCli, MissingFile) {
   EXPECT_THAT(outcome.err, StartsWith("drop.csv: cannot open: No such file or directory"));
 }
 
-// a 40 ms drop of the default model, with noise, written in SI
-std::string SyntheticCsv() {
-  tdb::SimulationOptions options;
-  options.duration = 0.04;
-  options.output_interval = 1e-4;
-  options.relative_tolerance = 1e-6;
-  tdb::calibration::SyntheticDropOptions synthetic;
-  synthetic.sample_rate = 10e3;
-  synthetic.channels = {{"z", 1e-6, 0.0}, {"axial_force", 200.0, 0.0}};
-  synthetic.seed = 7;
-  const tdb::calibration::SyntheticDropResult result =
-      tdb::calibration::GenerateSyntheticDrop(tdb::ModelParameters{}, options, synthetic);
-  EXPECT_TRUE(result.ok) << result.message;
-  std::string csv = "# SYNTHETIC: default model, seed 7\ntime,z,Fa\n";
-  const auto* z = result.drop.Find("z");
-  const auto* force = result.drop.Find("axial_force");
-  for (std::size_t i = 0; i < z->times.size(); ++i)
-    csv += tdb::cli::FormatNumber(z->times[i]) + "," + tdb::cli::FormatNumber(z->values[i]) + "," +
-           tdb::cli::FormatNumber(force->values[i]) + "\n";
-  return csv;
-}
 
 TEST_F(CalibrateCli, RunRecoversTheTruthAndWritesItsFiles) {
-  Write(dir_ / "drop.csv", SyntheticCsv());
+  Write(dir_ / "drop.csv", tdb_test::SyntheticDropCsv(0.0));
   Write(dir_ / "s.yaml", Study());
   const Outcome outcome = Tdb({"run", "s.yaml", "-o", "out"});
   ASSERT_EQ(outcome.status, 0) << outcome.err << outcome.out;

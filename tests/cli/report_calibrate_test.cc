@@ -19,6 +19,7 @@
 #include "cli/report.h"
 #include "cli/study_schema.h"
 #include "tests/cli/cli_test_support.h"
+#include "tests/cli/synthetic_drop_csv.h"
 #include "tests/cli/report_test_support.h"
 
 namespace {
@@ -30,28 +31,6 @@ using tdb_test::Count;
 using tdb_test::Read;
 using tdb_test::Write;
 
-// a 40 ms drop of the default model (the truth: contact.kappa 0.1 s/m, tdb.support.axial_stiffness 1e9 N/m)
-// with sensor noise and a 2 um bias on z, written in SI
-std::string SyntheticCsv() {
-  tdb::SimulationOptions options;
-  options.duration = 0.04;
-  options.output_interval = 1e-4;
-  options.relative_tolerance = 1e-6;
-  tdb::calibration::SyntheticDropOptions synthetic;
-  synthetic.sample_rate = 10e3;
-  synthetic.channels = {{"z", 1e-6, 2e-6}, {"axial_force", 200.0, 0.0}};
-  synthetic.seed = 7;
-  const tdb::calibration::SyntheticDropResult result =
-      tdb::calibration::GenerateSyntheticDrop(tdb::ModelParameters{}, options, synthetic);
-  EXPECT_TRUE(result.ok) << result.message;
-  std::string csv = "# SYNTHETIC: default model, seed 7\ntime,z,Fa\n";
-  const auto* z = result.drop.Find("z");
-  const auto* force = result.drop.Find("axial_force");
-  for (std::size_t i = 0; i < z->times.size(); ++i)
-    csv += tdb::cli::FormatNumber(z->times[i]) + "," + tdb::cli::FormatNumber(z->values[i]) + "," +
-           tdb::cli::FormatNumber(force->values[i]) + "\n";
-  return csv;
-}
 
 constexpr char kStudy[] =
     "study: {name: small_calibration, kind: calibrate}\n"
@@ -74,7 +53,7 @@ class ReportCalibrateTest : public ::testing::Test {
     char pattern[] = "/tmp/tdb_report_calibrate_test.XXXXXX";
     ASSERT_NE(mkdtemp(pattern), nullptr);
     root_ = pattern;
-    Write(root_ / "drop.csv", SyntheticCsv());
+    Write(root_ / "drop.csv", tdb_test::SyntheticDropCsv(2e-6));
     Write(root_ / "s.yaml", kStudy);
     const tdb_test::Outcome run = tdb_test::RunTdb(root_, {"run", "s.yaml", "-o", "run", "--quiet", "--no-report"});
     ASSERT_EQ(run.status, 0) << run.err << run.out;

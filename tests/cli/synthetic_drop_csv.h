@@ -1,0 +1,40 @@
+// A measured-drop CSV for the calibration tests: a 40 ms drop of the default model (the truth: contact.kappa
+// 0.1 s/m, tdb.support.axial_stiffness 1e9 N/m) sampled at 10 kHz with sensor noise (1 um on z, 200 N on the
+// axial force) and an optional bias on z, columns time, z, Fa in SI.
+#ifndef TDB_TESTS_CLI_SYNTHETIC_DROP_CSV_H_
+#define TDB_TESTS_CLI_SYNTHETIC_DROP_CSV_H_
+
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "calibration/synthetic_data.h"
+#include "cli/study_schema.h"
+#include "core/parameters.h"
+
+namespace tdb_test {
+
+inline std::string SyntheticDropCsv(double z_bias_m) {
+  tdb::SimulationOptions options;
+  options.duration = 0.04;
+  options.output_interval = 1e-4;
+  options.relative_tolerance = 1e-6;
+  tdb::calibration::SyntheticDropOptions synthetic;
+  synthetic.sample_rate = 10e3;
+  synthetic.channels = {{"z", 1e-6, z_bias_m}, {"axial_force", 200.0, 0.0}};
+  synthetic.seed = 7;
+  const tdb::calibration::SyntheticDropResult result =
+      tdb::calibration::GenerateSyntheticDrop(tdb::ModelParameters{}, options, synthetic);
+  EXPECT_TRUE(result.ok) << result.message;
+  std::string csv = "# SYNTHETIC: default model, seed 7\ntime,z,Fa\n";
+  const auto* z = result.drop.Find("z");
+  const auto* force = result.drop.Find("axial_force");
+  for (std::size_t i = 0; i < z->times.size(); ++i)
+    csv += tdb::cli::FormatNumber(z->times[i]) + "," + tdb::cli::FormatNumber(z->values[i]) + "," +
+           tdb::cli::FormatNumber(force->values[i]) + "\n";
+  return csv;
+}
+
+}  // namespace tdb_test
+
+#endif  // TDB_TESTS_CLI_SYNTHETIC_DROP_CSV_H_
