@@ -246,4 +246,10 @@ TEST_F(ReportCalibrateTest, ARunWithoutTracesStillShowsTheEstimates) {
   EXPECT_THAT(html, Not(HasSubstr("<h2>Measured and simulated")));
 }
 
+TEST_F(ReportCalibrateTest, RendersInHeadlessChromiumAsANonBlankPage) {
+  if (!tdb_test::ChromiumInstalled()) GTEST_SKIP() << "chromium is not installed (scripts/test.sh installs it)";
+  const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(run_);
+  tdb_test::ExpectRendersNonBlank(outcome.path, root_ / "render");
+}
+
 }  // namespace

@@ -107,9 +107,13 @@ TEST_F(ReportOptimizeTest, AnInterruptedOptimizationSaysWhatIsMissingAndShowsIts
   tdb_test::ExpectWellFormedAndSelfContained(html);
 }
 
+TEST_F(ReportOptimizeTest, RendersInHeadlessChromiumAsANonBlankPage) {
+  if (!tdb_test::ChromiumInstalled()) GTEST_SKIP() << "chromium is not installed (scripts/test.sh installs it)";
+  tdb_test::ExpectRendersNonBlank(dir_ / "run" / "report.html", dir_ / "render");
+}
+
 TEST_F(ReportOptimizeTest, PrintsToPdfThroughHeadlessChromium) {
-  if (std::system("command -v chromium > /dev/null 2>&1") != 0)
-    GTEST_SKIP() << "chromium is not installed (scripts/test.sh installs it)";
+  if (!tdb_test::ChromiumInstalled()) GTEST_SKIP() << "chromium is not installed (scripts/test.sh installs it)";
   const tdb_test::Outcome o = tdb_test::RunTdb(dir_, {"report", "run", "--pdf"});
   ASSERT_EQ(o.status, 0) << o.err;
   EXPECT_THAT(o.out, HasSubstr("run/report.pdf"));

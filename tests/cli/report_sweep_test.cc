@@ -218,5 +218,10 @@ TEST_F(SweepReport, FailedCaseIsListedWithItsMessage) {
   EXPECT_THAT(html, HasSubstr("<h3>Worst case: 001 (simulation.max_steps = 5000000"));
 }
 
+TEST_F(SweepReport, RendersInHeadlessChromiumAsANonBlankPage) {
+  if (!tdb_test::ChromiumInstalled()) GTEST_SKIP() << "chromium is not installed (scripts/test.sh installs it)";
+  tdb_test::ExpectRendersNonBlank(dir_ / "speeds" / "report.html", dir_ / "render");
+}
+
 }  // namespace
 }  // namespace tdb::cli

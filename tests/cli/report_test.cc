@@ -83,20 +83,9 @@ TEST_F(ReportTest, AnInterruptedRunGetsAReportThatSaysWhatIsMissing) {
 }
 
 TEST_F(ReportTest, RendersInHeadlessChromiumAsANonBlankPage) {
-  if (std::system("command -v chromium > /dev/null 2>&1") != 0)
-    GTEST_SKIP() << "chromium is not installed (scripts/test.sh installs it)";
+  if (!tdb_test::ChromiumInstalled()) GTEST_SKIP() << "chromium is not installed (scripts/test.sh installs it)";
   const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(run_);
-  const fs::path png = run_.parent_path() / "report.png";
-  const fs::path profile = run_.parent_path() / "chromium-profile";
-  const std::string command =
-      "timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
-      "--disable-background-networking --disable-component-update --disable-sync --user-data-dir=" +
-      profile.string() + " --screenshot=" + png.string() + " --window-size=1280,2000 file://" +
-      outcome.path.string() + " > /dev/null 2>&1";
-  ASSERT_EQ(std::system(command.c_str()), 0);
-  ASSERT_TRUE(fs::exists(png));
-  // a blank 1280 x 2000 page compresses to ~10 kB; tables and six plots make it several times larger
-  EXPECT_GT(fs::file_size(png), 60000u);
+  tdb_test::ExpectRendersNonBlank(outcome.path, run_.parent_path() / "render");
 }
 
 }  // namespace

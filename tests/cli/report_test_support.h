@@ -3,6 +3,10 @@
 #ifndef TDB_TESTS_CLI_REPORT_TEST_SUPPORT_H_
 #define TDB_TESTS_CLI_REPORT_TEST_SUPPORT_H_
 
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <regex>
 #include <string>
 #include <vector>
@@ -54,6 +58,36 @@ inline void ExpectValidSvgWithLabels(const std::string& svg, const std::vector<s
   EXPECT_GE(Count(svg, "<path"), 2) << "no curves drawn";
   EXPECT_EQ(Count(svg, "<svg"), 1);
   for (const std::string& label : labels) EXPECT_THAT(svg, ::testing::HasSubstr(">" + label + "<")) << label;
+}
+
+inline bool ChromiumInstalled() { return std::system("command -v chromium > /dev/null 2>&1") == 0; }
+
+// Headless Chromium's screenshot of a page (the flags of DEPENDENCIES.md) at 1280 x 2000; its PNG size in bytes,
+// 0 when Chromium failed.
+inline std::uintmax_t ScreenshotBytes(const std::filesystem::path& page, const std::filesystem::path& scratch) {
+  std::filesystem::create_directories(scratch);
+  const std::filesystem::path png = scratch / "screenshot.png";
+  std::filesystem::remove(png);
+  const std::string command =
+      "timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+      "--disable-background-networking --disable-component-update --disable-sync --user-data-dir=" +
+      (scratch / "profile").string() + " --screenshot=" + png.string() + " --window-size=1280,2000 file://" +
+      std::filesystem::absolute(page).string() + " > /dev/null 2>&1";
+  if (std::system(command.c_str()) != 0 || !std::filesystem::exists(png)) return 0;
+  return std::filesystem::file_size(png);
+}
+
+// The report renders as a page with content: its screenshot is several times the size of a blank page's
+// (PNG compresses a uniform page to almost nothing; tables, text and plots do not compress so).
+inline void ExpectRendersNonBlank(const std::filesystem::path& report, const std::filesystem::path& scratch) {
+  const std::filesystem::path blank = scratch / "blank.html";
+  std::filesystem::create_directories(scratch);
+  { std::ofstream(blank) << "<!DOCTYPE html><html><body></body></html>\n"; }
+  const std::uintmax_t empty = ScreenshotBytes(blank, scratch / "blank");
+  const std::uintmax_t page = ScreenshotBytes(report, scratch / "page");
+  ASSERT_GT(empty, 0u) << "chromium failed on a blank page";
+  ASSERT_GT(page, 0u) << "chromium failed on " << report;
+  EXPECT_GT(page, 5 * empty) << "the rendered report looks blank: " << page << " bytes against " << empty;
 }
 
 }  // namespace tdb_test
