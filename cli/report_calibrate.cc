@@ -41,30 +41,23 @@ constexpr double kZ95 = 1.959964;              // two-sided 95 % quantile of the
 const char* const kDropColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
 std::string DropColour(std::size_t drop) { return kDropColours[drop % (sizeof kDropColours / sizeof *kDropColours)]; }
 
-// A quantity as the report shows it: value_shown = value_SI * scale + offset.
-struct DisplayUnit {
-  std::string name;
-  double scale = 1.0;
-  double offset = 0.0;
-};
-
 // For values (a displacement in µm, a force in kN, a temperature in °C).
 DisplayUnit ValueUnit(const std::string& si) {
-  if (si == "m") return {"µm", 1e6};
-  if (si == "N") return {"kN", 1e-3};
-  if (si == "K") return {"°C", 1.0, -273.15};
-  if (si == "s") return {"ms", 1e3};
-  return {si.empty() ? "-" : si};
+  if (si == "m") return ShownIn("um");
+  if (si == "N") return ShownIn("kN");
+  if (si == "K") return ShownIn("degC");
+  if (si == "s") return ShownIn("ms");
+  return AsSi(si);
 }
 
 // For differences (residuals, offsets, RMS): no temperature offset, and forces in N, where the sensor noise is.
 DisplayUnit DifferenceUnit(const std::string& si) {
-  if (si == "m") return {"µm", 1e6};
-  if (si == "s") return {"ms", 1e3};
-  return {si.empty() ? "-" : si};
+  if (si == "m") return ShownIn("um");
+  if (si == "s") return ShownIn("ms");
+  return AsSi(si);
 }
 
-std::string Shown(double si_value, const DisplayUnit& unit) { return Number(si_value * unit.scale + unit.offset); }
+std::string Shown(double si_value, const DisplayUnit& unit) { return Number(unit.Shown(si_value)); }
 
 // An estimate with enough significant digits to show its uncertainty: 4, and more when the relative standard
 // error is below 0.1 % (1.000132e9 ± 1.6e5 must not read as "1e+09 … 1e+09").

@@ -6,11 +6,13 @@
 #include <ctime>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "cli/report.h"
 #include "cli/study_schema.h"
+#include "cli/units.h"
 
 namespace tdb::cli::report {
 
@@ -107,6 +109,19 @@ std::vector<double> Pick(const std::vector<double>& column, const std::vector<st
   for (std::size_t r : rows) out.push_back(column[r] * scale + offset);
   return out;
 }
+
+DisplayUnit ShownIn(std::string_view unit) {
+  const Unit* known = FindUnit(unit);
+  if (!known) throw std::logic_error("report: unknown display unit '" + std::string(unit) + "'");
+  static const std::pair<std::string_view, std::string_view> kLabels[] = {{"um", "µm"}, {"rpm", "r/min"}, {"degC", "°C"}};
+  std::string label(unit);
+  for (const auto& [name, shown] : kLabels)
+    if (unit == name) label = shown;
+  // SI = shown * scale + offset, so shown = SI / scale - offset / scale
+  return {label, 1.0 / known->scale, -known->offset / known->scale};
+}
+
+DisplayUnit AsSi(std::string_view si_unit) { return {si_unit.empty() ? "-" : std::string(si_unit), 1.0, 0.0}; }
 
 double StudyValue(const Study& study, const std::string& key) {
   const KeySpec* spec = FindKey(key);

@@ -49,6 +49,21 @@ Table ParseCsv(const std::string& text);
 std::vector<double> Pick(const std::vector<double>& column, const std::vector<std::size_t>& rows, double scale,
                          double offset = 0.0);
 
+// A quantity as the report shows it: shown = SI * scale + offset, labelled `name` ("mm", "r/min", "°C").
+struct DisplayUnit {
+  std::string name;
+  double scale = 1.0;
+  double offset = 0.0;
+  double Shown(double si) const { return si * scale + offset; }
+};
+
+// The display form of a study-file unit (cli/units.h: "mm", "um", "rpm", "kN", "MPa", "ms", "degC", ...),
+// labelled as a reader writes it (µm, r/min, °C); throws std::logic_error for a name units.h does not know.
+DisplayUnit ShownIn(std::string_view unit);
+
+// A DisplayUnit for an SI unit name as it stands ("N/m", "" -> "-"): scale 1.
+DisplayUnit AsSi(std::string_view si_unit);
+
 // The value of a model key in a study (SI), NaN for a key that is not numeric.
 double StudyValue(const Study& study, const std::string& key);
 

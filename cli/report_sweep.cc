@@ -146,32 +146,26 @@ std::vector<CaseData> ReadCases(const fs::path& folder, const Study& study, cons
 
 // How a swept key reads in a table or on an axis: drop speed in r/min as the paper's Figures 7 and 8, lengths
 // in mm, pressures in MPa, temperatures in degC; everything else in its SI unit.
-struct DisplayUnit {
-  double scale = 1, offset = 0;
-  std::string unit;
-};
-
 DisplayUnit DisplayUnitOf(const std::string& key) {
   const KeySpec* spec = FindKey(key);
   if (!spec) return {};
   switch (spec->dimension) {
-    case Dimension::kAngularSpeed: return {1 / kRpm, 0, "r/min"};
-    case Dimension::kLength: return {1e3, 0, "mm"};
-    case Dimension::kPressure: return {1e-6, 0, "MPa"};
-    case Dimension::kTemperature: return {1, -273.15, "°C"};
-    default: return {1, 0, std::string(spec->SiUnit())};
+    case Dimension::kAngularSpeed: return ShownIn("rpm");
+    case Dimension::kLength: return ShownIn("mm");
+    case Dimension::kPressure: return ShownIn("MPa");
+    case Dimension::kTemperature: return ShownIn("degC");
+    default: return {std::string(spec->SiUnit())};
   }
 }
 
 std::string KeyLabel(const std::string& key) {
   const DisplayUnit unit = DisplayUnitOf(key);
   const std::string name = key == kDropSpeedKey ? "drop speed" : key;
-  return unit.unit.empty() ? name + " [-]" : name + " [" + unit.unit + "]";
+  return unit.name.empty() ? name + " [-]" : name + " [" + unit.name + "]";
 }
 
 double Displayed(const std::string& key, double si) {
-  const DisplayUnit unit = DisplayUnitOf(key);
-  return si * unit.scale + unit.offset;
+  return DisplayUnitOf(key).Shown(si);
 }
 
 // 4 significant digits, but whole numbers in full (a step budget of 5000000 is not "5e+06")
@@ -183,7 +177,7 @@ std::string ValueNumber(const std::string& key, double si) {
 
 std::string ValueText(const std::string& key, double si) {
   const DisplayUnit unit = DisplayUnitOf(key);
-  return ValueNumber(key, si) + (unit.unit.empty() ? "" : " " + unit.unit);
+  return ValueNumber(key, si) + (unit.name.empty() ? "" : " " + unit.name);
 }
 
 // "003, 005–009" of case indices
@@ -435,7 +429,7 @@ std::string SweepHtml(const Study& study, const std::vector<CaseData>& cases) {
     for (const double v : p.values) values += (values.empty() ? "" : ", ") + ValueNumber(p.key, v);
     const DisplayUnit unit = DisplayUnitOf(p.key);
     html += fmt::format("<tr><td>{}</td><td>{}{}</td><td class=\"num\">{}</td></tr>\n", Escape(p.key), values,
-                        unit.unit.empty() ? "" : " " + Escape(unit.unit), p.values.size());
+                        unit.name.empty() ? "" : " " + Escape(unit.name), p.values.size());
   }
   html += "</table>\n";
   std::size_t ok = 0, failed = 0, unfinished = 0;
