@@ -114,18 +114,6 @@ int RunSweepStudy(const RunArguments& arguments, const Study& study, const std::
   return kExitRunFailed;
 }
 
-int RunKind(const RunArguments& arguments, const Study& study, const std::filesystem::path& folder);
-
-int Run(const RunArguments& arguments) {
-  const Study study = LoadStudyOrDefault(arguments.study, arguments.overrides);
-  const std::filesystem::path folder =
-      arguments.output.empty() ? std::filesystem::path("runs") / study.name : std::filesystem::path(arguments.output);
-  const int exit_code = RunKind(arguments, study, folder);
-  // a study the simulator rejected wrote no results to report on
-  if (arguments.no_report || exit_code == kExitBadInput) return exit_code;
-  return WriteReport(folder, arguments.quiet, arguments.pdf, exit_code);
-}
-
 int RunKind(const RunArguments& arguments, const Study& study, const std::filesystem::path& folder) {
   CreateFolder(folder);
   // the effective study first: an interrupted run can be repeated from its folder
@@ -175,6 +163,15 @@ int RunKind(const RunArguments& arguments, const Study& study, const std::filesy
       break;
   }
   return exit_code;
+}
+
+int Run(const RunArguments& arguments) {
+  const Study study = LoadStudyOrDefault(arguments.study, arguments.overrides);
+  const std::filesystem::path folder =
+      arguments.output.empty() ? std::filesystem::path("runs") / study.name : std::filesystem::path(arguments.output);
+  // bad input found while running (an exception) ends here; a run that ended, well or not, gets its report
+  const int exit_code = RunKind(arguments, study, folder);
+  return arguments.no_report ? exit_code : WriteReport(folder, arguments.quiet, arguments.pdf, exit_code);
 }
 
 int Check(const std::string& path, const std::vector<std::string>& overrides) {

@@ -87,7 +87,14 @@ Table ParseCsv(const std::string& text) {
   while (std::getline(in, line) && (line.empty() || line[0] == '#')) {
   }
   if (line.empty()) return table;
-  for (const std::string& cell : SplitCsvLine(line)) table.names.push_back(cell.substr(0, cell.find(" [")));
+  for (const std::string& cell : SplitCsvLine(line)) {
+    const std::size_t bracket = cell.find(" [");
+    table.names.push_back(cell.substr(0, bracket));
+    const std::size_t close = cell.rfind(']');
+    table.units.push_back(bracket != std::string::npos && close != std::string::npos && close > bracket + 2
+                              ? cell.substr(bracket + 2, close - bracket - 2)
+                              : std::string());
+  }
   table.columns.resize(table.names.size());
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;

@@ -39,6 +39,7 @@ double NumberOr(const Json& object, const std::string& name);
 // unit dropped from the name), then rows of numbers; '#' lines are skipped, text cells read as NaN.
 struct Table {
   std::vector<std::string> names;
+  std::vector<std::string> units;  // the header's unit of each column ("" when it gives none)
   std::vector<std::vector<double>> columns;
   const std::vector<double>* Column(const std::string& name) const;
   std::size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }

@@ -203,10 +203,12 @@ std::vector<std::string> HistoryPlots(const Study& study, const Table& evaluatio
   }
   for (std::size_t c = 0; c < study.optimize.constraints.size(); ++c) {  // each constraint's value and its limit
     const OptimizeConstraintDef& def = study.optimize.constraints[c];
-    const std::string prefix = "constraint " + def.metric + " ";
+    // evaluations.csv names the column "constraint METRIC <= LIMIT" (or >=)
+    const std::string prefix = "constraint " + def.metric + (def.at_most ? " <= " : " >= ");
     const std::vector<double>* column = nullptr;
+    std::string unit = "-";
     for (std::size_t i = 0; i < evaluations.names.size(); ++i)
-      if (evaluations.names[i].rfind(prefix, 0) == 0) column = &evaluations.columns[i];
+      if (evaluations.names[i].rfind(prefix, 0) == 0) column = &evaluations.columns[i], unit = evaluations.units[i];
     if (!column) continue;
     PlotSeries value, limit;
     value.columns = {*index, *column};
@@ -215,11 +217,6 @@ std::vector<std::string> HistoryPlots(const Study& study, const Table& evaluatio
     limit.columns = {{index->front(), index->back()}, {def.limit, def.limit}};
     limit.style = "lines lw 2 dt 2 lc rgb '#cc0000'";
     limit.title = fmt::format("limit {} {}", def.at_most ? "≤" : "≥", Number(def.limit));
-    const std::string unit = def.metric.find("_K") != std::string::npos ? "K"
-                             : def.metric.find("_Pa") != std::string::npos ? "Pa"
-                             : def.metric.find("_N") != std::string::npos ? "N"
-                             : def.metric.find("_m") != std::string::npos ? "m"
-                                                                          : "-";
     svgs.push_back(RenderSvg({"constraint over the evaluations: " + def.metric, "evaluation [-]",
                               def.metric + " [" + unit + "]", {value, limit}, "", 640, 380}));
   }
