@@ -35,11 +35,6 @@ using tdb_test::Write;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-
-
-
-
-
 // the study of the tests: one drop at the default model (the truth: contact.kappa 0.1 s/m,
 // tdb.support.axial_stiffness 1e9 N/m), z and axial_force over 40 ms
 std::string Study(const std::string& columns = "{t: {column: time, unit: s}, z: {column: z, unit: m}, "
@@ -59,17 +54,8 @@ std::string Study(const std::string& columns = "{t: {column: time, unit: s}, z: 
          "  max_iterations: 30\n";
 }
 
-class CalibrateCli : public ::testing::Test {
+class CalibrateCli : public tdb_test::FolderTest {
  protected:
-  void SetUp() override {
-    char pattern[] = "/tmp/tdb_calibrate_cli_test.XXXXXX";
-    ASSERT_NE(mkdtemp(pattern), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  Outcome Tdb(const std::vector<std::string>& args) { return RunTdb(dir_, args); }
-
   // `tdb check s.yaml` with drop.csv = `csv`
   Outcome CheckWithCsv(const std::string& csv, const std::string& study = Study()) {
     Write(dir_ / "drop.csv", csv);
@@ -77,7 +63,6 @@ class CalibrateCli : public ::testing::Test {
     return Tdb({"check", "s.yaml"});
   }
 
-  fs::path dir_;
 };
 
 const char kGoodCsv[] =
@@ -154,7 +139,6 @@ TEST_F(CalibrateCli, MissingFile) {
   EXPECT_EQ(outcome.status, 2);
   EXPECT_THAT(outcome.err, StartsWith("drop.csv: cannot open: No such file or directory"));
 }
-
 
 TEST_F(CalibrateCli, RunRecoversTheTruthAndWritesItsFiles) {
   Write(dir_ / "drop.csv", tdb_test::SyntheticDropCsv(0.0));

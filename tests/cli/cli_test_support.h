@@ -3,6 +3,7 @@
 #ifndef TDB_TESTS_CLI_CLI_TEST_SUPPORT_H_
 #define TDB_TESTS_CLI_CLI_TEST_SUPPORT_H_
 
+#include <stdlib.h>
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -11,6 +12,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 namespace tdb_test {
 
@@ -56,6 +59,21 @@ inline Outcome RunTdb(const std::filesystem::path& folder, const std::vector<std
   std::filesystem::remove(folder / ".stderr");
   return outcome;
 }
+
+// A test with a fresh folder of its own (dir_, removed afterwards) and `tdb` run in it.
+class FolderTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string pattern = (std::filesystem::temp_directory_path() / "tdb_cli_test.XXXXXX").string();
+    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
+    dir_ = pattern;
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  Outcome Tdb(const std::vector<std::string>& args) { return RunTdb(dir_, args); }
+
+  std::filesystem::path dir_;
+};
 
 }  // namespace tdb_test
 

@@ -31,7 +31,6 @@ using tdb_test::Write;
 using Json = nlohmann::json;
 using ::testing::HasSubstr;
 
-
 // the paper's model sections as an optimize study named `name`, with `section` appended
 std::string OptimizeStudy(const std::string& name, const std::string& section) {
   std::string text = Read(TDB_SOURCE_DIR "/studies/paper_3000rpm.yaml");
@@ -50,18 +49,8 @@ const char kSection[] = R"(optimize:
   constraints: [{metric: temperature_rise_K.inner_ring, max: 40}]
 )";
 
-class OptimizeCliTest : public ::testing::Test {
+class OptimizeCliTest : public tdb_test::FolderTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("tdb_optimize_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  Outcome Tdb(const std::vector<std::string>& args) { return RunTdb(dir_, args); }
-
   Outcome RunStudy(const std::string& name, const std::string& yaml, const std::string& output,
                    const std::string& duration = "0.05") {
     Write(dir_ / (name + ".yaml"), yaml);
@@ -79,7 +68,6 @@ class OptimizeCliTest : public ::testing::Test {
     return rows;
   }
 
-  fs::path dir_;
 };
 
 std::string WithBudget(int evaluations) {

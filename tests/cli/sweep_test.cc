@@ -46,10 +46,6 @@ using tdb_test::Write;
 using Json = nlohmann::json;
 using ::testing::HasSubstr;
 
-
-
-
-
 // a JSON document with every wall_time_s set to null
 Json WithoutWallTime(Json json) {
   if (json.is_object()) {
@@ -64,7 +60,6 @@ Json WithoutWallTime(Json json) {
 
 Json ReadJson(const fs::path& path) { return Json::parse(Read(path)); }
 
-
 // "(3 computed, 1 reused)" of the first line a sweep prints
 struct Counts {
   int computed = -1, reused = -1;
@@ -77,17 +72,8 @@ Counts CasesCounts(const std::string& out) {
   return counts;
 }
 
-class Sweep : public ::testing::Test {
+class Sweep : public tdb_test::FolderTest {
  protected:
-  void SetUp() override {
-    char pattern[] = "/tmp/tdb_sweep_test.XXXXXX";
-    ASSERT_NE(mkdtemp(pattern), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  Outcome Tdb(const std::vector<std::string>& args) { return RunTdb(dir_, args); }
-
   // writes `yaml` as NAME.yaml and runs it into `output`
   Outcome RunStudy(const std::string& name, const std::string& yaml, const std::string& output,
                    std::vector<std::string> extra = {}) {
@@ -97,7 +83,6 @@ class Sweep : public ::testing::Test {
     return Tdb(args);
   }
 
-  fs::path dir_;
 };
 
 // ---- the study: grid, settings, effective study, errors

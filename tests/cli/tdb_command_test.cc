@@ -30,21 +30,8 @@ using ::testing::StartsWith;
 
 const fs::path kStudies = fs::path(TDB_SOURCE_DIR) / "studies";
 
-
-
-
-
-class TdbCommand : public ::testing::Test {
+class TdbCommand : public tdb_test::FolderTest {
  protected:
-  void SetUp() override {
-    char pattern[] = "/tmp/tdb_command_test.XXXXXX";
-    ASSERT_NE(mkdtemp(pattern), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  Outcome Tdb(const std::vector<std::string>& args) { return RunTdb(dir_, args); }
-
   // writes `yaml` as s.yaml and checks it
   Outcome Check(const std::string& yaml, std::vector<std::string> sets = {}) {
     Write(dir_ / "s.yaml", yaml);
@@ -53,7 +40,6 @@ class TdbCommand : public ::testing::Test {
     return Tdb(args);
   }
 
-  fs::path dir_;
 };
 
 // ---- the commands and their help
