@@ -524,11 +524,7 @@ namespace {
 
 std::string SummaryJson(const Study& study, const cal::CalibrationResult& result) {
   nlohmann::ordered_json summary;
-  AddToolAndProvenance(summary);
-  summary["study"] = study.name;
-  summary["kind"] = "calibrate";
-  summary["status"] = result.ok() ? "ok" : "failed";
-  summary["message"] = result.message;
+  AddSummaryHeader(summary, study, result.ok(), result.message);
   nlohmann::ordered_json c;
   c["status"] = cal::CalibrationStatusName(result.status);
   c["ceres_termination"] = result.ceres_termination;

@@ -351,11 +351,7 @@ OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& 
 
   // summary.json
   nlohmann::ordered_json summary;
-  AddToolAndProvenance(summary);
-  summary["study"] = study.name;
-  summary["kind"] = "optimize";
-  summary["status"] = result.ok() ? "ok" : "failed";
-  summary["message"] = result.message;
+  AddSummaryHeader(summary, study, result.ok(), result.message);
   nlohmann::ordered_json o;
   o["algorithm"] = result.algorithm;
   o["algorithm_note"] = result.algorithm_note;

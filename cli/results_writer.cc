@@ -87,11 +87,7 @@ Json MetricsJson(const DropMetrics& m) {
 
 std::string SimulationSummaryJson(const Study& study, const SimulationResult& result) {
   Json summary = Json::object();
-  AddToolAndProvenance(summary);
-  summary["study"] = study.name;
-  summary["kind"] = StudyKindName(study.kind);
-  summary["status"] = result.ok() ? "ok" : "failed";
-  summary["message"] = result.message;
+  AddSummaryHeader(summary, study, result.ok(), result.message);
   summary["end_time_s"] = Number(result.end_time);
   summary["metrics"] = MetricsJson(result.metrics);
   return summary.dump(2) + "\n";

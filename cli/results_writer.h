@@ -14,12 +14,17 @@
 
 namespace tdb::cli {
 
-// The "tool" object of every summary.json and its "provenance" (run start date, command line) that the
-// report shows. J is nlohmann::json or nlohmann::ordered_json.
+// The fields every summary.json opens with: "tool" (version, git), "provenance" (run start date, command
+// line; the report shows them), "study", "kind", "status" ("ok" | "failed") and "message". J is
+// nlohmann::json or nlohmann::ordered_json.
 template <class J>
-void AddToolAndProvenance(J& summary) {
+void AddSummaryHeader(J& summary, const Study& study, bool ok, const std::string& message) {
   summary["tool"] = {{"version", ToolVersion()}, {"git", GitRevision()}};
   summary["provenance"] = {{"date", RunStartDate()}, {"command_line", CommandLine()}};
+  summary["study"] = study.name;
+  summary["kind"] = StudyKindName(study.kind);
+  summary["status"] = ok ? "ok" : "failed";
+  summary["message"] = message;
 }
 
 // The "metrics" object of summary.json: the DropMetrics fields under their contract names, NaN as null. A sweep

@@ -655,10 +655,6 @@ SweepRunOutcome SweepRunner::Run() {
   Refine(&searches);
 
   // the summary, from the records alone
-  Json summary = Json::object();
-  AddToolAndProvenance(summary);
-  summary["study"] = study_.name;
-  summary["kind"] = StudyKindName(study_.kind);
   std::vector<std::size_t> failed;
   for (const SweepCase& c : cases_)
     if (!RecordOk(records_[c.index])) failed.push_back(c.index);
@@ -676,8 +672,8 @@ SweepRunOutcome SweepRunner::Run() {
                            outcome_.extra_failed, outcome_.extra_failed == 1 ? "" : "s");
   outcome_.ok = failed.empty() && outcome_.extra_failed == 0;
   outcome_.message = message;
-  summary["status"] = outcome_.ok ? "ok" : "failed";
-  summary["message"] = message;
+  Json summary = Json::object();
+  AddSummaryHeader(summary, study_, outcome_.ok, message);
 
   Json cases = Json::array();
   for (const SweepCase& c : cases_) {

@@ -44,6 +44,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 #include <Eigen/Core>
 
@@ -60,30 +61,27 @@ constexpr double kNegligible = 5e-16;
 void GaussLegendre(int n, std::vector<double>* nodes, std::vector<double>* weights) {
   nodes->assign(n, 0.0);
   weights->assign(n, 0.0);
-  for (int i = 0; i < (n + 1) / 2; ++i) {
-    // Tricomi's initial guess for the i-th largest root, then Newton to machine precision
-    double x = std::cos(kPi * (i + 0.75) / (n + 0.5));
-    double derivative = 1.0;
-    for (int iteration = 0; iteration < 100; ++iteration) {
-      double p0 = 1.0, p1 = x;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      derivative = n * (x * p1 - p0) / (x * x - 1.0);
-      const double step = p1 / derivative;
-      x -= step;
-      if (std::abs(step) < 1e-16) break;
-    }
-    // recompute P_n' at the converged root for the weight 2 / ((1 - x^2) P_n'(x)^2)
+  // P_n(x) and P_n'(x) by the three-term recurrence
+  auto legendre = [n](double x) {
     double p0 = 1.0, p1 = x;
     for (int k = 2; k <= n; ++k) {
       const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
       p0 = p1;
       p1 = p2;
     }
-    derivative = n * (x * p1 - p0) / (x * x - 1.0);
+    return std::pair<double, double>(p1, n * (x * p1 - p0) / (x * x - 1.0));
+  };
+  for (int i = 0; i < (n + 1) / 2; ++i) {
+    // Tricomi's initial guess for the i-th largest root, then Newton to machine precision
+    double x = std::cos(kPi * (i + 0.75) / (n + 0.5));
+    for (int iteration = 0; iteration < 100; ++iteration) {
+      const auto [p, dp] = legendre(x);
+      const double step = p / dp;
+      x -= step;
+      if (std::abs(step) < 1e-16) break;
+    }
+    // P_n' at the converged root for the weight 2 / ((1 - x^2) P_n'(x)^2)
+    const double derivative = legendre(x).second;
     const double weight = 2.0 / ((1.0 - x * x) * derivative * derivative);
     (*nodes)[i] = -x;  // ascending
     (*nodes)[n - 1 - i] = x;
