@@ -77,6 +77,19 @@ struct Reference {
   double dissipation = 0;  // int mu P s(|w|) |w| dA >= 0
 };
 
+// One patch of the annulus at radius r and angle (cos c, sin s) with its area: the smoothed Coulomb traction
+// -mu p sign(slip) integrated into the force, the torque about the centre and the dissipation.
+void AddPatch(const Eigen::Vector2d& u, double dw, double mu_p, double r, double c, double s, double area,
+              Reference* ref) {
+  const Eigen::Vector2d slip = u + dw * r * Eigen::Vector2d(-s, c);
+  const double speed = slip.norm();
+  const double g = speed > 0 ? SmoothSign(speed, kV) / speed : 1.5 / kV;
+  const Eigen::Vector2d df = -mu_p * g * slip * area;
+  ref->force += df;
+  ref->torque += r * (c * df.y() - s * df.x());
+  ref->dissipation += mu_p * g * speed * speed * area;
+}
+
 // Direct sums of -mu P s(|w|) w/|w| dA over the annulus in the housing frame, w = U + dw r e_phi, with panels
 // graded toward the slip centre c = z x U / dw in both r and phi (the friction direction has a vortex there).
 Reference BruteForce(const Eigen::Vector2d& u, double dw, int order = 12, int levels = 24) {
@@ -96,14 +109,7 @@ Reference BruteForce(const Eigen::Vector2d& u, double dw, int order = 12, int le
         for (int jj = 0; jj < order; ++jj) {
           const double phi = 0.5 * (pe[j] + pe[j + 1]) + 0.5 * (pe[j + 1] - pe[j]) * x[jj];
           const double area = wr * 0.5 * (pe[j + 1] - pe[j]) * w[jj];
-          const double c = std::cos(phi), s = std::sin(phi);
-          const Eigen::Vector2d slip = u + dw * r * Eigen::Vector2d(-s, c);
-          const double speed = slip.norm();
-          const double g = speed > 0 ? SmoothSign(speed, kV) / speed : 1.5 / kV;
-          const Eigen::Vector2d df = -mu_p * g * slip * area;
-          ref.force += df;
-          ref.torque += r * (c * df.y() - s * df.x());
-          ref.dissipation += mu_p * g * speed * speed * area;
+          AddPatch(u, dw, mu_p, r, std::cos(phi), std::sin(phi), area, &ref);
         }
       }
     }
@@ -172,13 +178,7 @@ Reference SplitReference(const Eigen::Vector2d& u, double dw, int order = 16, in
           for (int jj = 0; jj < order; ++jj) {
             const double r = 0.5 * (splits[k] + splits[k + 1]) + 0.5 * (splits[k + 1] - splits[k]) * x[jj];
             const double area = 0.5 * (splits[k + 1] - splits[k]) * w[jj] * r * w_phi;
-            const Eigen::Vector2d slip = u + dw * r * Eigen::Vector2d(-s, c);
-            const double speed = slip.norm();
-            const double g = speed > 0 ? SmoothSign(speed, kV) / speed : 1.5 / kV;
-            const Eigen::Vector2d df = -mu_p * g * slip * area;
-            ref.force += df;
-            ref.torque += r * (c * df.y() - s * df.x());
-            ref.dissipation += mu_p * g * speed * speed * area;
+            AddPatch(u, dw, mu_p, r, c, s, area, &ref);
           }
         }
       }
