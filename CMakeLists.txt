@@ -1,8 +1,10 @@
 cmake_minimum_required(VERSION 3.25)
 project(tdb VERSION 0.1.0 LANGUAGES CXX)
 
-# tdb: touchdown-bearing design tool. Modules: core (physics, Eigen + SUNDIALS only), optim, calibration,
-# cli (the edge: YAML, CLI11, files, reports). See README.md.
+# tdb: touchdown-bearing design tool. Modules, each a library that sees only those before it (README "Layout"):
+# core (physics, Eigen + SUNDIALS only), optim (NLopt, Ipopt), calibration (Ceres), study (the typed study, key
+# registry, sweeps, problem building; no files), cli (the edge: YAML, files, runs, the `tdb` command) and report
+# (the design-review reports).
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -13,7 +15,7 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-# third-party (DEPENDENCIES.md); imported targets carry their include dirs as SYSTEM
+# third-party (Debian packages, installed by scripts/setup.sh); imported targets carry their include dirs as SYSTEM
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvodes)
 find_package(yaml-cpp 0.7 REQUIRED)
@@ -42,6 +44,7 @@ endif()
 add_subdirectory(core)
 add_subdirectory(optim)
 add_subdirectory(calibration)
+add_subdirectory(study)
 add_subdirectory(cli)
 
 include(CTest)

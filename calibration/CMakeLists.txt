@@ -1,5 +1,5 @@
-# tdb_calibration: Ceres fits of contact and support parameters to measured drops (issue 7). Pure library: no
-# files, no printing; the CLI (kind: calibrate) loads the measured CSV files and writes calibrated.yaml.
+# tdb_calibration: Ceres fits of contact and support parameters to measured drops. Pure library: no files, no
+# printing; the study layer builds its problems and the CLI (kind: calibrate) loads the recordings.
 # Ceres and the thread library link PRIVATE, so no Ceres header leaks into the public headers.
 find_package(Ceres 2.1 REQUIRED)
 
@@ -10,6 +10,6 @@ add_library(tdb_calibration STATIC
   fit_setup.cc
   measured_drop.cc
   synthetic_data.cc)
-target_include_directories(tdb_calibration PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(tdb_calibration PUBLIC tdb_core PRIVATE Ceres::ceres Threads::Threads)
+add_library(tdb::calibration ALIAS tdb_calibration)
+target_link_libraries(tdb_calibration PUBLIC tdb::core PRIVATE Ceres::ceres)
 tdb_warnings(tdb_calibration)

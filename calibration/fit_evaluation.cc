@@ -10,6 +10,8 @@
 
 #include <Eigen/Dense>
 
+#include "core/parallel_for.h"
+
 namespace tdb::calibration::internal {
 namespace {
 
@@ -20,23 +22,6 @@ std::string ChannelList(const TimeSeries& series) {
 }
 
 }  // namespace
-
-void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& body) {
-  if (n == 0) return;
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t i = next++; i < n; i = next++) body(i);
-  };
-  const std::size_t helpers = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(threads, 1))) - 1;
-  std::vector<std::thread> pool;
-  try {
-    for (std::size_t k = 0; k < helpers; ++k) pool.emplace_back(worker);
-  } catch (const std::system_error&) {
-    // no more threads to be had: the ones started and this one do the work
-  }
-  worker();
-  for (auto& thread : pool) thread.join();
-}
 
 Evaluator::Evaluator(const CalibrationProblem& problem, const Setup& setup, int threads)
     : problem_(problem), setup_(setup), threads_(threads) {}

@@ -22,9 +22,6 @@
 
 namespace tdb::calibration::internal {
 
-// Runs body(0) ... body(n - 1) on up to `threads` threads (this one included); `body` must not throw.
-void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& body);
-
 // One simulated drop and its raw normalized residuals (without offsets).
 struct SimulationOutcome {
   bool ok = false;

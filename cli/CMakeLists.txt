@@ -1,5 +1,5 @@
-# tdb_cli: the edge. Study files (YAML) -> validated typed structs, result files, the benchmark driver.
-# The only place that sees yaml-cpp, CLI11 (main.cc alone), JSON and files.
+# tdb_cli: the edge. Study files (YAML) -> the typed study of tdb_study, the runs with their result files and
+# stores, the benchmark driver. The only place that sees yaml-cpp, CLI11 (main.cc alone), JSON and files.
 
 # the embedded default study: the text of studies/default_design.yaml (the design optimization) compiled in, so
 # `tdb run` works without a file; CMake reconfigures when the study changes
@@ -23,9 +23,13 @@ add_library(tdb_cli STATIC
   atomic_file.cc
   bench.cc
   calibrate_run.cc
+  calibrate_section.cc
   effective_study.cc
   gnuplot.cc
+  json_codec.cc
   measured_data.cc
+  optimize_run.cc
+  optimize_study.cc
   progress_bar.cc
   report.cc
   report_calibrate.cc
@@ -33,18 +37,16 @@ add_library(tdb_cli STATIC
   report_optimize.cc
   report_simulate.cc
   report_sweep.cc
-  optimize_run.cc
-  optimize_study.cc
   results_writer.cc
+  run_study.cc
   study_loader.cc
-  study_schema.cc
-  sweep.cc
-  units.cc
+  sweep_store.cc
   version.cc
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_study.cc)
-target_include_directories(tdb_cli PUBLIC ${PROJECT_SOURCE_DIR})
+add_library(tdb::cli ALIAS tdb_cli)
+target_include_directories(tdb_cli PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(tdb_cli
-  PUBLIC tdb_core tdb_optim tdb_calibration fmt::fmt nlohmann_json::nlohmann_json Threads::Threads
+  PUBLIC tdb::study fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp OpenSSL::Crypto)
 # on this one file only, so that a new git revision recompiles one file
 set_source_files_properties(version.cc PROPERTIES COMPILE_DEFINITIONS
@@ -52,10 +54,10 @@ set_source_files_properties(version.cc PROPERTIES COMPILE_DEFINITIONS
 tdb_warnings(tdb_cli)
 
 add_executable(tdb main.cc)
-target_link_libraries(tdb PRIVATE tdb_cli CLI11::CLI11)
+target_link_libraries(tdb PRIVATE tdb::cli CLI11::CLI11)
 tdb_warnings(tdb)
 
 # writes the synthetic example recordings of studies/data/ (their header comments give the command)
 add_executable(tdb_make_calibration_data make_calibration_data.cc)
-target_link_libraries(tdb_make_calibration_data PRIVATE tdb_cli)
+target_link_libraries(tdb_make_calibration_data PRIVATE tdb::cli)
 tdb_warnings(tdb_make_calibration_data)

@@ -16,7 +16,7 @@
 #include "cli/embedded_study.h"
 #include "cli/optimize_run.h"
 #include "cli/results_writer.h"
-#include "cli/sweep.h"
+#include "cli/sweep_store.h"
 #include "cli/version.h"
 #include "core/simulation.h"
 
@@ -153,19 +153,17 @@ WaterfallBenchRun RunWaterfallBenchOnce(const Study& study, int threads) {
   run.threads = threads;
   const auto start = std::chrono::steady_clock::now();
   WriteEffectiveStudy(folder, study);
-  SweepRunOptions options;
-  options.threads = threads;
-  const SweepRunOutcome outcome = RunSweep(study, folder, options);
+  const SweepRun sweep = RunSweepInFolder(study, folder, threads);
   run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  run.ok = outcome.ok;
-  run.message = outcome.message;
-  run.extra_drops = outcome.extra_drops;
-  run.extra_unused = outcome.extra_unused;
-  const nlohmann::json summary = nlohmann::json::parse(outcome.summary_json);
+  run.ok = sweep.result.ok;
+  run.message = sweep.result.message;
+  run.extra_drops = sweep.result.extra_drops;
+  run.extra_unused = sweep.result.extra_unused;
+  const nlohmann::json summary = nlohmann::json::parse(sweep.summary_json);
   for (const nlohmann::json& c : summary["cases"])
     if (c["metrics"]["solver"]["wall_time_s"].is_number())
       run.case_time_s += c["metrics"]["solver"]["wall_time_s"].get<double>();
-  run.summary = WithoutWallTimes(outcome.summary_json);
+  run.summary = WithoutWallTimes(sweep.summary_json);
   return run;
 }
 
@@ -227,11 +225,10 @@ OptimizeBenchRun RunOptimizeBenchOnce(const Study& study, int threads) {
   WriteEffectiveStudy(folder, study);
   OptimizeRunOptions options;
   options.threads = threads;
-  options.quiet = true;
   const OptimizeRunOutcome outcome = RunOptimize(study, folder, options);
   run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  run.ok = outcome.exit_code == 0;
-  run.message = outcome.brief;
+  run.ok = outcome.ok;
+  run.message = outcome.ok ? outcome.brief : outcome.message;
   std::ifstream in(folder / "summary.json");
   const nlohmann::json o = nlohmann::json::parse(in)["optimize"];
   run.status = o.value("status", std::string("?"));
@@ -250,7 +247,7 @@ std::string OptimizeBenchTable(const Study& study, const std::vector<OptimizeBen
     return SpreadOf(values);
   };
   std::string out = fmt::format("tdb bench --optimize: {}, {} ({} scenarios, {} design variables), {} runs on {} threads ({})\n",
-                                study.name, study.optimize.algorithm, study.optimize.scenarios.size(),
+                                study.name, optim::AlgorithmName(study.optimize.algorithm), study.optimize.scenarios.size(),
                                 study.optimize.variables.size(), runs.size(), threads, VersionLine());
   out += fmt::format("{:<34}{:>14}{:>14}{:>14}\n", "", "median", "min", "max");
   auto row = [&](const char* label, const std::function<double(const OptimizeBenchRun&)>& value, const char* format) {

@@ -5,8 +5,9 @@
 
 #include <fmt/format.h>
 
-#include "cli/calibrate_run.h"
-#include "cli/units.h"
+#include "cli/calibrate_section.h"
+#include "cli/optimize_study.h"
+#include "study/units.h"
 
 namespace tdb::cli {
 namespace {

@@ -1,5 +1,5 @@
 // The `tdb` command: parses the command line (CLI11 lives in this file only: it costs seconds of compile time
-// per file that includes it), calls the tdb_cli library and prints what it returns. Exit codes (INTERFACE.md):
+// per file that includes it), calls the tdb_cli library and prints what it returns. Exit codes (README):
 // 0 success, 2 bad input, 3 the run failed (what was computed is written), 1 internal error.
 #include <signal.h>
 #include <unistd.h>
@@ -17,26 +17,18 @@
 
 #include "cli/atomic_file.h"
 #include "cli/bench.h"
-#include "cli/calibrate_run.h"
-#include "cli/optimize_run.h"
 #include "cli/effective_study.h"
 #include "cli/embedded_study.h"
-#include "cli/progress_bar.h"
-#include "cli/results_writer.h"
-#include "cli/study_loader.h"
-#include "cli/sweep.h"
 #include "cli/gnuplot.h"
+#include "cli/progress_bar.h"
 #include "cli/report.h"
+#include "cli/run_study.h"
+#include "cli/study_loader.h"
 #include "cli/version.h"
-#include "core/simulation.h"
 
 namespace tdb::cli {
 namespace {
 
-constexpr int kExitOk = 0;
-constexpr int kExitInternal = 1;
-constexpr int kExitBadInput = 2;
-constexpr int kExitRunFailed = 3;
 
 // Builds DIR/report.html (and with `pdf` report.pdf) after a run; the results are already written, so a report
 // that cannot be built (gnuplot or Chromium missing) is said on stderr and turns the exit code to 1 without
@@ -95,82 +87,41 @@ void SayOnInterrupt(const std::string& message) {
   ::sigaction(SIGTERM, &action, nullptr);
 }
 
-int RunSweepStudy(const RunArguments& arguments, const Study& study, const std::filesystem::path& folder,
-                  ProgressBar* progress) {
-  SayOnInterrupt("\ntdb: interrupted; the finished cases are kept in " + folder.string() +
-                 "/: run the same command again to compute the rest\n");
-  SweepRunOptions options;
-  options.threads = arguments.threads;
-  options.progress = progress;
-  const SweepRunOutcome outcome = RunSweep(study, folder, options);
-  progress->Finish();
-  if (!arguments.quiet)
-    std::cout << outcome.brief << "results: " << folder.string()
-              << "/ (study.yaml, summary.json, cases/NNN/ with each case's study.yaml, summary.json, "
-                 "timeseries.csv)\n";
-  if (outcome.ok) return kExitOk;
-  std::cerr << "tdb: the sweep ran with failures: " << outcome.message << " (everything computed is in "
-            << folder.string() << "/)\n";
-  return kExitRunFailed;
-}
-
-int RunKind(const RunArguments& arguments, const Study& study, const std::filesystem::path& folder) {
-  CreateFolder(folder);
-  // the effective study first: an interrupted run can be repeated from its folder
-  WriteEffectiveStudy(folder, study);
-  // on a terminal, once the run has taken a second
-  ProgressBar progress(stderr, !arguments.quiet && ::isatty(STDERR_FILENO) == 1);
-  if (study.kind == StudyKind::kSweep) return RunSweepStudy(arguments, study, folder, &progress);
-  if (study.kind == StudyKind::kCalibrate) return RunCalibrateStudy(study, folder, arguments.quiet);
-  if (study.kind == StudyKind::kOptimize) {
-    SayOnInterrupt("\ntdb: interrupted; the evaluations are kept in " + folder.string() +
-                   "/evaluations.csv: run the same command again to replay them and continue\n");
-    OptimizeRunOptions options;
-    options.threads = arguments.threads > 1 ? arguments.threads : 0;
-    options.quiet = arguments.quiet;
-    const OptimizeRunOutcome outcome = RunOptimize(study, folder, options);
-    if (!arguments.quiet)
-      std::cout << outcome.brief << "results: " << folder.string()
-                << "/ (study.yaml, evaluations.csv, summary.json, best.yaml, scenarios/NAME/ with the baseline and "
-                   "optimum drops)\n";
-    return outcome.exit_code;
-  }
-
-  // simulate (the loader rejects the kinds this version does not run)
-  progress.Start("drop", "drop", 1);
-  const SimulationResult result =
-      Simulate(ResolveDerivedDefaults(study.parameters.model), study.parameters.options);
-  progress.Advance();
-  progress.Finish();
-  WriteSimulationResults(folder, study, result);
-  if (!arguments.quiet) {
-    std::string report = result.BriefReport();
-    if (!report.empty() && report.back() != '\n') report += '\n';
-    std::cout << report << "results: " << folder.string() << "/ (study.yaml, summary.json, timeseries.csv)\n";
-  }
-  int exit_code = kExitOk;
-  switch (result.status) {
-    case SimulationStatus::kOk:
-      break;
-    case SimulationStatus::kInvalidInput:
-      std::cerr << "tdb: the simulator rejected the study: " << result.message << "\n";
-      exit_code = kExitBadInput;
-      break;
-    case SimulationStatus::kIntegratorFailure:
-      std::cerr << "tdb: the run failed: " << result.message << " (what was computed is in " << folder.string()
-                << "/)\n";
-      exit_code = kExitRunFailed;
+// What SIGINT or SIGTERM says of each kind: where the finished part of the run is kept.
+std::string InterruptMessage(const Study& study, const std::filesystem::path& folder) {
+  switch (study.kind) {
+    case StudyKind::kSweep:
+      return "\ntdb: interrupted; the finished cases are kept in " + folder.string() +
+             "/: run the same command again to compute the rest\n";
+    case StudyKind::kOptimize:
+      return "\ntdb: interrupted; the evaluations are kept in " + folder.string() +
+             "/evaluations.csv: run the same command again to replay them and continue\n";
+    case StudyKind::kSimulate:
+    case StudyKind::kCalibrate:
       break;
   }
-  return exit_code;
+  return "";
 }
 
 int Run(const RunArguments& arguments) {
   const Study study = LoadStudyOrDefault(arguments.study, arguments.overrides);
   const std::filesystem::path folder =
       arguments.output.empty() ? std::filesystem::path("runs") / study.name : std::filesystem::path(arguments.output);
+  if (const std::string message = InterruptMessage(study, folder); !message.empty()) SayOnInterrupt(message);
+  // on a terminal, once the run has taken a second
+  ProgressBar progress(stderr, !arguments.quiet && ::isatty(STDERR_FILENO) == 1);
+  RunStudyOptions options;
+  options.threads = arguments.threads;
+  options.progress = &progress;
+  if (!arguments.quiet) options.say = [](const std::string& line) { std::cerr << line; };
   // bad input found while running (an exception) ends here; a run that ended, well or not, gets its report
-  const int exit_code = RunKind(arguments, study, folder);
+  const RunOutcome outcome = RunStudy(study, folder, options);
+  progress.Finish();
+  if (!arguments.quiet) std::cout << outcome.brief << "results: " << folder.string() << "/ (" << outcome.files << ")\n";
+  if (outcome.status == RunStatus::kRejected) std::cerr << "tdb: " << outcome.problem << "\n";
+  if (outcome.status == RunStatus::kFailed)
+    std::cerr << "tdb: " << outcome.problem << " (everything computed is in " << folder.string() << "/)\n";
+  const int exit_code = ExitCodeOf(outcome.status);
   return arguments.no_report ? exit_code : WriteReport(folder, arguments.quiet, arguments.pdf, exit_code);
 }
 
@@ -181,11 +132,6 @@ int Check(const std::string& path, const std::vector<std::string>& overrides) {
 
 int Init(const std::string& path, const std::string& kind_name, bool force) {
   const StudyKind kind = ParseStudyKind(kind_name).value();  // CLI11 checked the name
-  if (StudyKindArrivesWith(kind)[0] != '\0') {
-    std::cerr << "tdb init: --kind " << kind_name << " is not available in this version of tdb (it arrives with "
-              << StudyKindArrivesWith(kind) << ")\n";
-    return kExitBadInput;
-  }
   std::error_code error;
   if (!force && std::filesystem::exists(path, error)) {
     std::cerr << "tdb init: " << path << ": already exists (use --force to overwrite it)\n";

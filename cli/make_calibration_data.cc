@@ -16,7 +16,7 @@
 #include "calibration/synthetic_data.h"
 #include "cli/atomic_file.h"
 #include "cli/study_loader.h"
-#include "cli/study_schema.h"
+#include "study/model_keys.h"
 
 namespace {
 

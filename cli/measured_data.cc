@@ -11,7 +11,7 @@
 #include <fmt/format.h>
 
 #include "cli/study_loader.h"
-#include "cli/study_schema.h"
+#include "study/model_keys.h"
 
 namespace tdb::cli {
 namespace {

@@ -10,7 +10,8 @@
 #include <vector>
 
 #include "calibration/measured_drop.h"
-#include "cli/units.h"
+#include "study/study.h"
+#include "study/units.h"
 
 namespace tdb::cli {
 
@@ -29,25 +30,15 @@ struct CsvTable {
 // too many cells, a cell that is not a number (row and column named), NaN or infinity.
 CsvTable ReadCsvTable(const std::string& path);
 
-// How one measured channel is read from the table: the column, the unit its numbers are in, and the sensor
-// offset to subtract (in the same dimension, SI).
-struct ColumnMap {
-  std::string channel;   // simulated channel name ("z", "axial_force", ...) or "t"
-  std::string column;    // header name
-  std::string unit;      // unit name as written (units.h), e.g. "um", "kN", "ms"
-  double offset_si = 0;  // [SI] subtracted from every value
-  std::string where;     // "STUDY:LINE:COL" of the map entry, for messages about it
-};
-
 // The dimension a measured channel has (x, y, z, orbit_radius: length; *_speed: angular speed; *_force: force;
 // T_*: temperature; t: time), or nothing for a channel the simulator does not write.
-std::optional<Dimension> ChannelDimension(const std::string& channel);
+std::optional<study::Dimension> ChannelDimension(const std::string& channel);
 
 // The channels of `table` in SI with offsets removed: `time` is the time column, the rest become channels.
 // Throws InputError naming the CSV location: an unknown column in the map (with the columns the file has), a
 // unit not known or of the wrong dimension, time not strictly increasing (row and value).
-std::vector<calibration::MeasuredChannel> BuildChannels(const CsvTable& table, const ColumnMap& time,
-                                                        const std::vector<ColumnMap>& channels);
+std::vector<calibration::MeasuredChannel> BuildChannels(const CsvTable& table, const study::ColumnMap& time,
+                                                        const std::vector<study::ColumnMap>& channels);
 
 }  // namespace tdb::cli
 

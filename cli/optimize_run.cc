@@ -5,9 +5,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <future>
-#include <iostream>
-#include <mutex>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -15,12 +12,14 @@
 
 #include "cli/atomic_file.h"
 #include "cli/effective_study.h"
+#include "cli/fingerprint.h"
 #include "cli/results_writer.h"
 #include "cli/study_loader.h"
-#include "cli/study_schema.h"
-#include "cli/sweep.h"
+#include "study/model_keys.h"
 #include "cli/version.h"
+#include "core/parallel_for.h"
 #include "optim/optimize_design.h"
+#include "study/optimize_problem.h"
 
 namespace tdb::cli {
 namespace {
@@ -28,12 +27,6 @@ namespace {
 using optim::DesignPoint;
 using optim::DesignResult;
 using optim::ScenarioOutcome;
-
-void SetKey(ModelParameters& model, const KeySpec& spec, double value) {
-  StudyParameters parameters{model, SimulationOptions{}};
-  spec.set(parameters, value);
-  model = parameters.model;
-}
 
 std::string Num(double value) { return std::isfinite(value) ? fmt::format("{:.17g}", value) : std::string(); }
 
@@ -230,78 +223,22 @@ double ScenarioMetric(const DesignPoint& point, std::size_t scenario, const std:
 // optimal design, simulated again with the time series kept (an evaluation keeps only its metrics), for the
 // report's overlaid traces and for the engineer's own plots. Two simulations per scenario, run in parallel.
 void WriteScenarioTraces(const optim::DesignProblem& problem, const DesignResult& result,
-                         const std::filesystem::path& folder) {
+                         const std::filesystem::path& folder, int threads) {
   if (result.baseline.x_si.empty() || result.optimum.x_si.empty()) return;
-  std::vector<std::future<void>> jobs;
-  for (std::size_t s = 0; s < problem.scenarios.size(); ++s)
-    for (const auto& [name, point] : {std::pair<const char*, const DesignPoint*>{"baseline", &result.baseline},
-                                      std::pair<const char*, const DesignPoint*>{"optimum", &result.optimum}}) {
-      const std::filesystem::path file = folder / "scenarios" / problem.scenarios[s].name / (std::string(name) + "_timeseries.csv");
-      const std::vector<double> x = point->x_si;
-      jobs.push_back(std::async(std::launch::async, [&problem, s, x, file] {
-        const SimulationResult run = tdb::Simulate(problem.ModelAt(x, static_cast<int>(s)), problem.simulation);
-        std::filesystem::create_directories(file.parent_path());
-        WriteFileAtomically(file, TimeSeriesCsv(run.series));
-      }));
-    }
-  for (std::future<void>& job : jobs) job.get();  // rethrows an OutputError
+  const std::pair<const char*, const DesignPoint*> designs[] = {{"baseline", &result.baseline},
+                                                                {"optimum", &result.optimum}};
+  ParallelFor(problem.scenarios.size() * 2, threads, [&](std::size_t task) {
+    const std::size_t s = task / 2;
+    const auto& [name, point] = designs[task % 2];
+    const std::filesystem::path file =
+        folder / "scenarios" / problem.scenarios[s].name / (std::string(name) + "_timeseries.csv");
+    const SimulationResult run = tdb::Simulate(problem.ModelAt(point->x_si, static_cast<int>(s)), problem.simulation);
+    CreateFolder(file.parent_path());
+    WriteFileAtomically(file, TimeSeriesCsv(run.series));
+  });  // rethrows an OutputError
 }
 
 }  // namespace
-
-optim::DesignProblem BuildDesignProblem(const OptimizeDefinition& d, const StudyParameters& base) {
-  optim::DesignProblem problem;
-  problem.base_model = base.model;
-  problem.simulation = base.options;
-  for (const OptimizeVariableDef& v : d.variables) {
-    optim::DesignVariable variable;
-    variable.name = v.key;
-    const KeySpec* spec = FindKey(v.key);
-    if (spec) variable.set = [spec](ModelParameters& model, double value) { SetKey(model, *spec, value); };
-    variable.lower = v.lower;
-    variable.upper = v.upper;
-    variable.initial = v.initial;
-    variable.scaling = v.log_scale ? optim::Scaling::kLog : optim::Scaling::kLinear;
-    problem.variables.push_back(std::move(variable));
-  }
-  for (const OptimizeScenarioDef& s : d.scenarios) {
-    optim::Scenario scenario;
-    scenario.name = s.name;
-    const auto set = s.set;
-    scenario.apply = [set](ModelParameters& model) {
-      for (const auto& [key, value] : set)
-        if (const KeySpec* spec = FindKey(key)) SetKey(model, *spec, value);
-    };
-    problem.scenarios.push_back(std::move(scenario));
-  }
-  for (const OptimizeTermDef& t : d.terms) problem.objective.terms.push_back({t.metric, t.weight, t.reference});
-  problem.objective.aggregation = d.aggregate == "mean" ? optim::Aggregation::kMean : optim::Aggregation::kMax;
-  for (const OptimizeConstraintDef& c : d.constraints) {
-    optim::MetricConstraint constraint;
-    constraint.metric = c.metric;
-    constraint.sense = c.at_most ? optim::ConstraintSense::kAtMost : optim::ConstraintSense::kAtLeast;
-    constraint.limit = c.limit;
-    if (c.aggregate == "max") constraint.aggregation = optim::Aggregation::kMax;
-    if (c.aggregate == "mean") constraint.aggregation = optim::Aggregation::kMean;
-    if (c.aggregate == "min") constraint.aggregation = optim::Aggregation::kMin;
-    problem.constraints.push_back(constraint);
-  }
-  return problem;
-}
-
-optim::OptimizerOptions OptimizerOptionsOf(const OptimizeDefinition& d, int max_threads) {
-  optim::OptimizerOptions options;
-  options.algorithm = optim::AlgorithmFromName(d.algorithm).value_or(optim::Algorithm::kLnCobyla);
-  options.local_algorithm = optim::AlgorithmFromName(d.local_algorithm).value_or(optim::Algorithm::kLnSbplx);
-  options.max_evaluations = d.max_evaluations;
-  options.max_time_s = d.max_time_s;
-  options.xtol_rel = d.xtol_rel;
-  options.ftol_rel = d.ftol_rel;
-  options.initial_step = d.initial_step;
-  options.feasibility_tolerance = d.feasibility_tolerance;
-  options.max_threads = max_threads;
-  return options;
-}
 
 OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& folder,
                                const OptimizeRunOptions& run_options) {
@@ -311,14 +248,7 @@ OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& 
 
   // the fingerprint: the effective study without the optimizer settings (a bigger budget may resume)
   Study hashed = study;
-  const OptimizeDefinition defaults;
-  hashed.optimize.algorithm = defaults.algorithm;
-  hashed.optimize.local_algorithm = defaults.local_algorithm;
-  hashed.optimize.max_evaluations = defaults.max_evaluations;
-  hashed.optimize.max_time_s = defaults.max_time_s;
-  hashed.optimize.xtol_rel = defaults.xtol_rel;
-  hashed.optimize.ftol_rel = defaults.ftol_rel;
-  hashed.optimize.initial_step = defaults.initial_step;
+  hashed.optimize = WithoutOptimizerSettings(study.optimize);
   hashed.name.clear();
   hashed.description.clear();
   const std::string hash = Fingerprint(EffectiveStudyYaml(hashed));
@@ -335,15 +265,15 @@ OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& 
       rows += CsvRow(layout, r);
       WriteFileAtomically(csv_path, header + rows);
     }
-    if (!run_options.quiet) {
+    if (run_options.on_evaluation) {
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::string x;
       for (std::size_t i = 0; i < r.x_si.size(); ++i)
         x += fmt::format("{}{}={:.4g}", i ? " " : "", problem.variables[i].name, r.x_si[i]);
-      std::cerr << fmt::format("tdb: evaluation {:3d}{} {:6.1f} s  J={:<10.6g} {}  {}{}\n", r.index,
+      run_options.on_evaluation(fmt::format("tdb: evaluation {:3d}{} {:6.1f} s  J={:<10.6g} {}  {}{}\n", r.index,
                                r.replayed ? " (replayed)" : "", seconds, r.objective,
                                r.feasible ? "feasible  " : "infeasible", x,
-                               r.ok ? std::string() : "  failed: " + r.message);
+                                             r.ok ? std::string() : "  failed: " + r.message));
     }
   });
 
@@ -392,10 +322,11 @@ OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& 
     WriteFileAtomically(folder / "best.yaml", EffectiveStudyYaml(best));
   }
   WriteFileAtomically(folder / "summary.json", summary.dump(2) + "\n");
-  WriteScenarioTraces(problem, result, folder);
+  WriteScenarioTraces(problem, result, folder, run_options.threads);
 
   OptimizeRunOutcome outcome;
-  outcome.exit_code = result.ok() ? 0 : 3;
+  outcome.ok = result.ok();
+  outcome.message = result.message;
   std::string& b = outcome.brief;
   b += fmt::format("optimize: {} ({}), {} evaluations in {:.1f} s (replayed {}, computed {})\n",
                    optim::OptimizationStatusName(result.status), result.algorithm, result.evaluations,

@@ -6,6 +6,7 @@
 #define TDB_CLI_OPTIMIZE_RUN_H_
 
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "cli/optimize_study.h"
@@ -14,21 +15,16 @@
 
 namespace tdb::cli {
 
-struct Study;
-struct StudyParameters;
-
-// The problem of an optimize section over the study's model (base model and simulation options).
-optim::DesignProblem BuildDesignProblem(const OptimizeDefinition& definition, const StudyParameters& base);
-optim::OptimizerOptions OptimizerOptionsOf(const OptimizeDefinition& definition, int max_threads);
-
 struct OptimizeRunOptions {
-  int threads = 0;     // <= 0: all cores
-  bool quiet = false;  // no per-evaluation lines
+  int threads = 0;  // <= 0: all cores
+  // one line per evaluation (index, time, objective, feasibility, design), for a person to follow; may be empty
+  std::function<void(const std::string& line)> on_evaluation;
 };
 
 struct OptimizeRunOutcome {
-  int exit_code = 0;   // 0 ok, 3 the optimizer failed
-  std::string brief;   // what improved, for the terminal
+  bool ok = true;      // the optimizer ran to its end (a budget or a tolerance)
+  std::string message;  // why not
+  std::string brief;   // what improved, for a person
 };
 
 // Runs the optimization into `folder` (created, study.yaml written by the caller). Throws InputError (a resume of

@@ -8,12 +8,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include "cli/effective_study.h"
-#include "cli/optimize_run.h"
 #include "cli/study_loader.h"
-#include "cli/study_schema.h"
-#include "cli/units.h"
+#include "study/model_keys.h"
+#include "study/units.h"
 #include "optim/design_problem.h"
 #include "optim/optimizer.h"
+#include "study/optimize_problem.h"
 
 namespace tdb::cli {
 namespace {
@@ -239,10 +239,11 @@ OptimizeDefinition ParseOptimizeSection(const YAML::Node& node, const std::strin
   }
   if (d.terms.empty()) p.Fail(p.At(objective), "optimize.objective", "needs at least one term");
   if (objective["aggregate"]) {
-    d.aggregate = p.Text(objective["aggregate"], "optimize.objective.aggregate");
-    if (d.aggregate != "max" && d.aggregate != "mean")
+    const std::string aggregate = p.Text(objective["aggregate"], "optimize.objective.aggregate");
+    if (aggregate != "max" && aggregate != "mean")
       p.Fail(objective["aggregate"], "optimize.objective.aggregate",
-             fmt::format("must be max or mean, got '{}'", d.aggregate));
+             fmt::format("must be max or mean, got '{}'", aggregate));
+    d.aggregate = aggregate == "mean" ? optim::Aggregation::kMean : optim::Aggregation::kMax;
   }
 
   // constraints
@@ -265,10 +266,11 @@ OptimizeDefinition ParseOptimizeSection(const YAML::Node& node, const std::strin
       constraint.limit = p.Quantity(limit, key + (constraint.at_most ? ".max" : ".min"), std::nullopt);
       p.Note(path + ".limit", limit);
       if (c["aggregate"]) {
-        constraint.aggregate = p.Text(c["aggregate"], key + ".aggregate");
-        if (constraint.aggregate != "max" && constraint.aggregate != "mean" && constraint.aggregate != "min")
-          p.Fail(c["aggregate"], key + ".aggregate",
-                 fmt::format("must be max, mean or min, got '{}'", constraint.aggregate));
+        const std::string aggregate = p.Text(c["aggregate"], key + ".aggregate");
+        for (const optim::Aggregation a : {optim::Aggregation::kMax, optim::Aggregation::kMean, optim::Aggregation::kMin})
+          if (aggregate == optim::AggregationName(a)) constraint.aggregate = a;
+        if (!constraint.aggregate)
+          p.Fail(c["aggregate"], key + ".aggregate", fmt::format("must be max, mean or min, got '{}'", aggregate));
       }
       d.constraints.push_back(constraint);
     }
@@ -291,7 +293,7 @@ OptimizeDefinition ParseOptimizeSection(const YAML::Node& node, const std::strin
           list += (list.empty() ? "" : ", ") + std::string(optim::AlgorithmName(a));
         p.Fail(o[name], key, fmt::format("unknown algorithm '{}'; one of {}", text, list));
       }
-      (std::string(name) == "algorithm" ? d.algorithm : d.local_algorithm) = optim::AlgorithmName(*algorithm);
+      (std::string(name) == "algorithm" ? d.algorithm : d.local_algorithm) = *algorithm;
     }
     if (o["max_evaluations"]) {
       const double n = p.Quantity(o["max_evaluations"], "optimize.optimizer.max_evaluations", Dimension::kDimensionless);
@@ -346,20 +348,20 @@ std::string OptimizeSectionYaml(const OptimizeDefinition& d, bool example) {
     line(fmt::format("      - {{metric: {}, weight: {}{}}}", t.metric, FormatNumber(t.weight),
                      t.reference ? ", reference: " + FormatNumber(*t.reference) : std::string()),
          "");
-  line("    aggregate: " + d.aggregate, "[max | mean] over the scenarios");
+  line(std::string("    aggregate: ") + optim::AggregationName(d.aggregate), "[max | mean] over the scenarios");
   if (d.constraints.empty()) {
     line("  constraints: []", "metric aggregate <= max: or >= min: a limit");
   } else {
     line("  constraints:", "metric aggregate <= max: or >= min: a limit [metric's unit]; aggregate default: worst");
     for (const OptimizeConstraintDef& c : d.constraints)
       line(fmt::format("    - {{metric: {}, {}: {}{}}}", c.metric, c.at_most ? "max" : "min", FormatNumber(c.limit),
-                       c.aggregate.empty() ? std::string() : ", aggregate: " + c.aggregate),
+                       c.aggregate ? std::string(", aggregate: ") + optim::AggregationName(*c.aggregate) : std::string()),
            "");
   }
   line("  optimizer:", "LN_COBYLA | LN_BOBYQA | LN_SBPLX | LN_NELDERMEAD | GN_DIRECT_L | GN_CRS2_LM | GN_ISRES | "
                        "GN_MLSL_LDS | AUGLAG | IPOPT");
-  line("    algorithm: " + d.algorithm, "");
-  line("    local_algorithm: " + d.local_algorithm, "of GN_MLSL_LDS and AUGLAG");
+  line(std::string("    algorithm: ") + optim::AlgorithmName(d.algorithm), "");
+  line(std::string("    local_algorithm: ") + optim::AlgorithmName(d.local_algorithm), "of GN_MLSL_LDS and AUGLAG");
   line("    max_evaluations: " + std::to_string(d.max_evaluations), "distinct designs, the baseline included");
   line("    max_time: " + FormatNumber(d.max_time_s), "[s] wall time; 0: unlimited");
   line("    xtol_rel: " + FormatNumber(d.xtol_rel), "[-] relative change of the scaled design");
@@ -376,7 +378,7 @@ OptimizeDefinition ExampleOptimizeDefinition() {
   d.variables = {{"tdb.radial_clearance", 0.15e-3, 0.5e-3, 0.3e-3, false},
                  {"tdb.support.radial_stiffness", 1e8, 2e9, 8.335e8, true}};
   d.terms = {{"peak_radial_force_N", 1, std::nullopt}};
-  d.constraints = {{"temperature_rise_K.inner_ring", true, 60, ""}};
+  d.constraints = {{"temperature_rise_K.inner_ring", true, 60, std::nullopt}};
   return d;
 }
 

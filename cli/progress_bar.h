@@ -11,14 +11,17 @@
 #include <string>
 #include <thread>
 
+#include "study/sweep.h"
+
 namespace tdb::cli {
 
-class ProgressBar {
+// Also the observer of a sweep's stages (study/sweep.h).
+class ProgressBar : public study::SweepObserver {
  public:
   // `stream` is written from a ticker thread (every `redraw_s`) and from Advance; nothing is written when
   // `enabled` is false, nor before `delay_s` have passed since construction.
   ProgressBar(std::FILE* stream, bool enabled, double delay_s = 1.0, double redraw_s = 0.2);
-  ~ProgressBar();  // Finish()
+  ~ProgressBar() override;  // Finish()
   ProgressBar(const ProgressBar&) = delete;
   ProgressBar& operator=(const ProgressBar&) = delete;
 
@@ -31,6 +34,12 @@ class ProgressBar {
   void Finish();
 
   bool enabled() const { return enabled_; }
+
+  void OnStageStart(std::string_view stage, std::string_view unit, int total, int already_done) override {
+    Start(std::string(stage), std::string(unit), total, already_done);
+  }
+  void OnDropFinished(bool reused) override { Advance(reused); }
+  void OnStageEnd() override { Finish(); }
 
   // The line for these numbers, e.g. "sweep [#######.............] 7/15 cases  1.9 cases/s  4 s left".
   static std::string Line(const std::string& label, const std::string& unit, int done, int total, int computed,

@@ -18,10 +18,10 @@
 
 #include "calibration/calibration.h"
 #include "calibration/features.h"
-#include "cli/calibrate_run.h"
+#include "study/study.h"
 #include "cli/gnuplot.h"
 #include "cli/report_kinds.h"
-#include "cli/study_schema.h"
+#include "study/model_keys.h"
 
 namespace tdb::cli::report {
 namespace {
@@ -147,7 +147,7 @@ std::vector<std::string> Channels(const std::vector<TraceSeries>& traces) {
 const cal::TimeSeriesResidual* SeriesTerm(const CalibrateDefinition* definition, std::size_t drop, const std::string& channel,
                                           double t) {
   if (!definition) return nullptr;
-  for (const cal::TimeSeriesResidual& term : definition->problem.time_series) {
+  for (const cal::TimeSeriesResidual& term : definition->time_series) {
     if (term.channel != channel || (term.drop != cal::kEveryDrop && term.drop != drop)) continue;
     const double duration = drop < definition->drops.size() ? definition->drops[drop].duration : term.t_end;
     if (t >= term.t_begin && t <= std::min(term.t_end, duration) && t >= 0) return &term;
@@ -483,13 +483,14 @@ std::string ProblemHtml(const CalibrateDefinition& d) {
           "<th>unit</th><th>scale</th></tr>\n";
   for (std::size_t i = 0; i < d.parameters.size(); ++i) {
     const CalibrateParameter& p = d.parameters[i];
-    const std::string unit = i < d.problem.parameters.size() ? d.problem.parameters[i].unit : "";
+    const KeySpec* spec = FindKey(p.key);
+    const std::string unit = spec ? std::string(spec->SiUnit()) : "";
     html += fmt::format("<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td>{}</td><td>{}</td></tr>\n",
                         Escape(p.key), Number(p.lower), Number(p.initial), Number(p.upper), Escape(unit), p.log_scale ? "log" : "linear");
   }
   html += "</table>\n<h3>Residual terms</h3>\n<table><tr><th>term</th><th>drops</th><th>σ</th><th>window</th><th>sensor offset</th></tr>\n";
   auto drops = [](std::size_t drop) { return drop == cal::kEveryDrop ? std::string("every drop") : fmt::format("drop {}", drop); };
-  for (const cal::TimeSeriesResidual& s : d.problem.time_series) {
+  for (const cal::TimeSeriesResidual& s : d.time_series) {
     // the SI unit of the channel (the simulated channels: x, y, z, orbit_radius, *_force, *_speed, T_<node>)
     const std::string si = s.channel.rfind("T_", 0) == 0 ? "K" : s.channel.find("force") != std::string::npos ? "N"
                            : s.channel.find("speed") != std::string::npos                                    ? "rad/s"
@@ -499,7 +500,7 @@ std::string ProblemHtml(const CalibrateDefinition& d) {
                         Escape(s.channel), drops(s.drop), Shown(s.sigma, unit), unit.name, Number(s.t_begin, 1e3),
                         std::isfinite(s.t_end) ? Number(s.t_end, 1e3) : std::string("end"), s.estimate_offset ? "fitted" : "none");
   }
-  for (const cal::FeatureResidual& f : d.problem.features) {
+  for (const cal::FeatureResidual& f : d.features) {
     const DisplayUnit unit = DifferenceUnit(cal::FeatureUnit(f.kind));
     html += fmt::format("<tr><td>feature {}</td><td>{}</td><td class=\"num\">{} {}</td><td>{} … {}</td><td>–</td></tr>\n",
                         cal::FeatureKindName(f.kind), drops(f.drop), Shown(f.sigma, unit), unit.name,

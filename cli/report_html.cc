@@ -11,8 +11,8 @@
 #include <fmt/format.h>
 
 #include "cli/report.h"
-#include "cli/study_schema.h"
-#include "cli/units.h"
+#include "study/model_keys.h"
+#include "study/units.h"
 
 namespace tdb::cli::report {
 

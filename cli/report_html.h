@@ -58,7 +58,7 @@ struct DisplayUnit {
   double Shown(double si) const { return si * scale + offset; }
 };
 
-// The display form of a study-file unit (cli/units.h: "mm", "um", "rpm", "kN", "MPa", "ms", "degC", ...),
+// The display form of a study-file unit (study/units.h: "mm", "um", "rpm", "kN", "MPa", "ms", "degC", ...),
 // labelled as a reader writes it (µm, r/min, °C); throws std::logic_error for a name units.h does not know.
 DisplayUnit ShownIn(std::string_view unit);
 

@@ -9,7 +9,7 @@
 #include <fmt/format.h>
 
 #include "cli/report_kinds.h"
-#include "cli/study_schema.h"
+#include "study/model_keys.h"
 
 namespace tdb::cli::report {
 namespace {
@@ -105,7 +105,7 @@ std::string ScenarioTableHtml(const Study& study, const Json& o) {
                           std::isfinite(change) && before != 0 ? fmt::format("{:+.1f} %", change) : "");
     }
   html += fmt::format("<tr><td colspan=\"3\"><b>objective</b> ({} over the scenarios)</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>\n",
-                      Escape(study.optimize.aggregate), Number(baseline.value("objective", Json())),
+                      Escape(optim::AggregationName(study.optimize.aggregate)), Number(baseline.value("objective", Json())),
                       Number(optimum.value("objective", Json())),
                       o.contains("improvement_percent") ? fmt::format("{:+.1f} %", -NumberOr(o, "improvement_percent")) : "");
   return html + "</table>\n";
@@ -130,7 +130,7 @@ std::string RunHtml(const Study& study, const Json& o) {
   auto row = [&](const std::string& what, const std::string& value) {
     html += "<tr><td>" + Escape(what) + "</td><td>" + Escape(value) + "</td></tr>\n";
   };
-  row("algorithm", o.value("algorithm", study.optimize.algorithm) +
+  row("algorithm", o.value("algorithm", std::string(optim::AlgorithmName(study.optimize.algorithm))) +
                        (o.value("algorithm_note", std::string()).empty() ? "" : " (" + o.value("algorithm_note", std::string()) + ")"));
   row("termination", o.value("termination", std::string("n/a")));
   row("evaluations (designs)", fmt::format("{} ({} simulated, {} replayed from evaluations.csv)", Number(o.value("evaluations", Json())),
@@ -145,7 +145,7 @@ std::string RunHtml(const Study& study, const Json& o) {
   std::string objective;
   for (const OptimizeTermDef& t : study.optimize.terms)
     objective += fmt::format("{}{} × {}", objective.empty() ? "" : " + ", Number(t.weight), t.metric);
-  row("objective", study.optimize.aggregate + " over the scenarios of " + objective + ", each term over its reference (the baseline's value unless given)");
+  row("objective", std::string(optim::AggregationName(study.optimize.aggregate)) + " over the scenarios of " + objective + ", each term over its reference (the baseline's value unless given)");
   std::string scenarios;
   for (const OptimizeScenarioDef& s : study.optimize.scenarios) {
     std::string set;

@@ -19,8 +19,8 @@
 
 #include "cli/gnuplot.h"
 #include "cli/report_kinds.h"
-#include "cli/study_schema.h"
-#include "cli/sweep.h"
+#include "study/model_keys.h"
+#include "study/sweep.h"
 #include "core/parameters.h"
 
 namespace tdb::cli::report {
@@ -28,9 +28,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr char kDropSpeedKey[] = "rotor.drop_speed";
-constexpr char kSynchronous[] = "synchronous_whirl";
-constexpr char kWhip[] = "subsynchronous_whip";
+const std::string kSynchronous = WhirlStateName(tdb::WhirlState::kSynchronousWhirl);
+const std::string kWhip = WhirlStateName(tdb::WhirlState::kSubsynchronousWhip);
 constexpr std::size_t kMaxWaterfallRows = 40;     // more rows than this read as a grey smear: every k-th is drawn
 constexpr std::size_t kMaxSpectrumPoints = 400;   // per waterfall row; peaks are kept (PeakPreservingThin)
 constexpr std::size_t kMaxWaterfallPlots = 4;     // a 2-D grid draws one waterfall per line, at most this many
@@ -109,7 +108,7 @@ std::vector<CaseData> ReadCases(const fs::path& folder, const Study& study, cons
     CaseData c;
     c.index = g.index;
     c.overrides = g.overrides;
-    c.folder = "cases/" + CaseFolderName(g.index, grid.size());
+    c.folder = "cases/" + CaseNumber(g.index, grid.size());
     const Json* from_summary = nullptr;
     for (const Json& entry : summary_cases)
       if (entry.is_object() && entry.value("index", Json()) == Json(g.index)) from_summary = &entry;
@@ -186,8 +185,8 @@ std::string CaseList(const std::vector<std::size_t>& indices, std::size_t count)
   for (std::size_t a = 0; a < indices.size();) {
     std::size_t b = a;
     while (b + 1 < indices.size() && indices[b + 1] == indices[b] + 1) ++b;
-    text += (text.empty() ? "" : ", ") + CaseFolderName(indices[a], count);
-    if (b > a) text += (b == a + 1 ? ", " : "–") + CaseFolderName(indices[b], count);
+    text += (text.empty() ? "" : ", ") + CaseNumber(indices[a], count);
+    if (b > a) text += (b == a + 1 ? ", " : "–") + CaseNumber(indices[b], count);
     a = b + 1;
   }
   return text;
@@ -195,7 +194,7 @@ std::string CaseList(const std::vector<std::size_t>& indices, std::size_t count)
 
 std::string StateText(const std::string& state) { return state.empty() ? "n/a" : state; }
 
-// ---- lines along the drop speed (cli/sweep.h DropSpeedLines): one for a 1-D sweep over drop speed, one per
+// ---- lines along the drop speed (study/sweep.h DropSpeedLines): one for a 1-D sweep over drop speed, one per
 // value of the other key for a 2-D grid; none when the drop speed is not swept
 
 struct Line {
@@ -207,7 +206,7 @@ struct Line {
 
 std::vector<Line> DropSpeedLines(const Study& study, const Json& summary) {
   std::vector<Line> lines;
-  for (DropSpeedLine& line : tdb::cli::DropSpeedLines(study, SweepCases(study)))
+  for (DropSpeedLine& line : study::DropSpeedLines(study, SweepCases(study)))
     lines.push_back({std::move(line.fixed), std::move(line.cases), Json::object()});
   // the run's results: at the top of "sweep" for one line, in "sweep.lines" (same order) for a 2-D grid
   const Json sweep = summary.value("sweep", Json::object());
@@ -242,20 +241,24 @@ LimitSpeed LimitSpeedOf(const Line& line, const std::vector<CaseData>& cases) {
     }
     return limit;
   }
+  // the same first pair the sweep bisects (study/sweep.h), from the finished grid cases alone
   std::vector<std::size_t> ok;
+  std::vector<tdb::WhirlState> states;
   for (const std::size_t i : line.cases)
-    if (cases[i].ok()) ok.push_back(i);
-  for (std::size_t k = 0; k + 1 < ok.size(); ++k)
-    if (cases[ok[k]].WhirlState() == kSynchronous && cases[ok[k + 1]].WhirlState() == kWhip) {
-      limit.found = true;
-      limit.lo_rpm = cases[ok[k]].Value(kDropSpeedKey) / kRpm;
-      limit.hi_rpm = cases[ok[k + 1]].Value(kDropSpeedKey) / kRpm;
-      limit.rpm = 0.5 * (limit.lo_rpm + limit.hi_rpm);
-      limit.note = fmt::format("from the finished grid cases only: synchronous_whirl at {:.0f} r/min, "
-                               "subsynchronous_whip at {:.0f} r/min; not refined (summary.json is missing)",
-                               limit.lo_rpm, limit.hi_rpm);
-      return limit;
+    if (cases[i].ok()) {
+      ok.push_back(i);
+      states.push_back(WhirlStateFromName(cases[i].WhirlState()).value_or(tdb::WhirlState::kNoContact));
     }
+  if (const std::optional<std::size_t> k = study::FirstWhirlToWhip(states)) {
+    limit.found = true;
+    limit.lo_rpm = cases[ok[*k]].Value(kDropSpeedKey) / kRpm;
+    limit.hi_rpm = cases[ok[*k + 1]].Value(kDropSpeedKey) / kRpm;
+    limit.rpm = 0.5 * (limit.lo_rpm + limit.hi_rpm);
+    limit.note = fmt::format("from the finished grid cases only: synchronous_whirl at {:.0f} r/min, "
+                             "subsynchronous_whip at {:.0f} r/min; not refined (summary.json is missing)",
+                             limit.lo_rpm, limit.hi_rpm);
+    return limit;
+  }
   limit.note = ok.size() < 2 ? "fewer than two finished drops on this line: no pair to compare"
                              : "no step from synchronous_whirl to subsynchronous_whip among the finished drops";
   return limit;
@@ -368,7 +371,7 @@ std::string CasesTableHtml(const Study& study, const std::vector<CaseData>& case
     const CaseData& c = cases[i];
     const bool is_worst = worst && *worst == i;
     const std::string td = is_worst ? std::string("<td") + frame : std::string("<td");
-    html += "<tr>" + td + ">" + CaseFolderName(c.index, cases.size()) + (is_worst ? " <b>worst</b>" : "") + "</td>";
+    html += "<tr>" + td + ">" + CaseNumber(c.index, cases.size()) + (is_worst ? " <b>worst</b>" : "") + "</td>";
     for (const auto& [key, value] : c.overrides) html += td + " class=\"num\">" + ValueNumber(key, value) + "</td>";
     const std::string status = c.finished() ? c.status : "not finished";
     html += td + (c.ok() ? ">" : " class=\"" + std::string(c.finished() ? "fail" : "review") + "\">") + Escape(status) + "</td>";
@@ -400,7 +403,7 @@ std::string WorstCaseHtml(const CaseData& c, const CaseVerdicts& v, std::size_t 
   std::string html = fmt::format(
       "<h3>Worst case: {} ({})</h3>\n<p>{} failed check{}, {} to review; peak contact stress {} of the allowable{}. "
       "The drop's own files are in <code>{}/</code>; <code>tdb run {}/study.yaml</code> repeats it.</p>\n",
-      CaseFolderName(c.index, count), Escape(values), v.fails, v.fails == 1 ? "" : "s", v.reviews,
+      CaseNumber(c.index, count), Escape(values), v.fails, v.fails == 1 ? "" : "s", v.reviews,
       std::isfinite(v.stress_utilization) ? fmt::format("{:.1f} %", 100 * v.stress_utilization) : "n/a",
       std::isfinite(v.hottest_K) ? fmt::format(", hottest node {:.1f} °C", v.hottest_K - 273.15) : "",
       Escape(c.folder), Escape(c.folder));
@@ -414,7 +417,7 @@ std::string FailedCasesHtml(const std::vector<CaseData>& cases) {
     std::string values;
     for (const auto& [key, value] : c.overrides) values += (values.empty() ? "" : ", ") + key + " = " + ValueText(key, value);
     rows += fmt::format("<tr><td>{}</td><td>{}</td><td class=\"fail\">{}</td><td class=\"note\">{}</td></tr>\n",
-                        CaseFolderName(c.index, cases.size()), Escape(values), Escape(c.status), Escape(c.message));
+                        CaseNumber(c.index, cases.size()), Escape(values), Escape(c.status), Escape(c.message));
   }
   if (rows.empty()) return "<p>No case failed: every drop ran to its end.</p>\n";
   return "<table><tr><th>case</th><th>values</th><th>status</th><th>message</th></tr>\n" + rows + "</table>\n";

@@ -1,4 +1,4 @@
-// The files a run writes in its folder (INTERFACE.md "What a run writes in DIR"): study.yaml, summary.json and
+// The files a run writes in its folder (the README's "What a run writes"): study.yaml, summary.json and
 // timeseries.csv, each written atomically.
 #ifndef TDB_CLI_RESULTS_WRITER_H_
 #define TDB_CLI_RESULTS_WRITER_H_
@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/json_codec.h"
 #include "cli/study_loader.h"
 #include "cli/version.h"
 #include "core/simulation.h"
@@ -26,10 +27,6 @@ void AddSummaryHeader(J& summary, const Study& study, bool ok, const std::string
   summary["status"] = ok ? "ok" : "failed";
   summary["message"] = message;
 }
-
-// The "metrics" object of summary.json: the DropMetrics fields under their contract names, NaN as null. A sweep
-// summary holds the same object for each case.
-nlohmann::ordered_json MetricsJson(const DropMetrics& metrics);
 
 // summary.json of a simulate study: tool, study, kind, status, message and the metrics under their contract
 // names (the DropMetrics field names); NaN ("not applicable") is written as null.

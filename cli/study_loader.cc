@@ -14,9 +14,10 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
-#include "cli/calibrate_run.h"
+#include "cli/calibrate_section.h"
+#include "cli/optimize_study.h"
 #include "cli/embedded_study.h"
-#include "cli/units.h"
+#include "study/units.h"
 
 namespace tdb::cli {
 namespace {
@@ -1114,30 +1115,6 @@ Study Validate(const YAML::Node& root, const std::string& source, const std::str
 }
 
 }  // namespace
-
-std::size_t SweepDefinition::CaseCount() const {
-  if (parameters.empty()) return 0;
-  std::size_t count = 1;
-  for (const SweepParameter& parameter : parameters) count *= parameter.values.size();
-  return count;
-}
-
-const char* StudyKindName(StudyKind kind) {
-  for (const KindInfo& info : kKinds)
-    if (info.kind == kind) return info.name;
-  return "?";
-}
-
-std::optional<StudyKind> ParseStudyKind(std::string_view name) {
-  if (const KindInfo* info = FindKind(name)) return info->kind;
-  return std::nullopt;
-}
-
-const char* StudyKindArrivesWith(StudyKind kind) {
-  for (const KindInfo& info : kKinds)
-    if (info.kind == kind) return info.arrives_with;
-  return "";
-}
 
 std::string SuggestKey(std::string_view unknown_key) {
   std::vector<std::string> candidates(std::begin(kStudyKeys), std::end(kStudyKeys));

@@ -15,49 +15,14 @@
 #include <string_view>
 #include <vector>
 
-#include "cli/optimize_study.h"
-#include "cli/study_schema.h"
+#include "study/model_keys.h"
+#include "study/study.h"
 
 namespace tdb::cli {
 
-struct CalibrateDefinition;  // cli/calibrate_run.h
-
-enum class StudyKind { kSimulate, kSweep, kOptimize, kCalibrate };
-const char* StudyKindName(StudyKind kind);  // "simulate", "sweep", "optimize", "calibrate"
-std::optional<StudyKind> ParseStudyKind(std::string_view name);
-// The issue a kind arrives with ("the sweep issue"), or "" when this version runs it.
-const char* StudyKindArrivesWith(StudyKind kind);
-
-// One model key a sweep varies, with its values in SI (a range is expanded to its values).
-struct SweepParameter {
-  std::string key;             // a numeric model key, e.g. "rotor.drop_speed"
-  std::vector<double> values;  // [SI unit of the key] in grid order, no value twice
-};
-
-// The sweep section of a study of kind sweep; the model sections of the study are the base case.
-struct SweepDefinition {
-  // one or two keys; the grid is their product, the first varying slowest
-  std::vector<SweepParameter> parameters;
-  // [rad/s] > 0; bisection tolerance of the limit speed; 25 r/min resolves the paper's ~4000 r/min to < 1 %
-  double limit_speed_tolerance = 25.0 * kRpm;
-  // [rad/s] >= 0; waterfall lines kept, |whirl speed| <= this; the loader resolves the default: 1.5 x the
-  // largest drop speed of the grid (the paper's Figure 7 shows whirl up to about the spin speed)
-  double spectrum_max_frequency = 0.0;
-
-  std::size_t CaseCount() const;  // the product of the parameters' value counts
-};
-
-// A validated study: what the rest of the program receives.
-struct Study {
-  std::string name;         // study.name; default: the file's stem
-  StudyKind kind = StudyKind::kSimulate;
-  std::string description;  // study.description
-  StudyParameters parameters;  // for a sweep: the base case
-  SweepDefinition sweep;       // kind sweep only (empty otherwise)
-  OptimizeDefinition optimize;  // kind optimize only (cli/optimize_study.h)
-  // kind calibrate only (cli/calibrate_run.h): the section in SI with the measured data loaded
-  std::shared_ptr<const CalibrateDefinition> calibrate;
-};
+// The study layer's vocabulary (the typed study, the key registry, units) is the edge's too: every file of the
+// command line reads and writes these types.
+using namespace ::tdb::study;
 
 // Bad input (study file, --set, command line): the message is complete and located; exit status 2.
 class InputError : public std::runtime_error {
@@ -76,7 +41,7 @@ Study LoadStudyFile(const std::string& path, const std::vector<std::string>& ove
 Study LoadStudyText(std::string_view text, const std::string& source, const std::string& default_name,
                     const std::vector<std::string>& overrides = {});
 
-// The embedded default study (studies/paper_3000rpm.yaml at build time).
+// The embedded default study (studies/default_design.yaml at build time).
 Study LoadEmbeddedDefaultStudy(const std::vector<std::string>& overrides = {});
 
 // The closest known key to a misspelt one, or empty; by edit distance over the full dotted key and over the

@@ -1,6 +1,17 @@
 # tdb_core: the physics. Eigen and SUNDIALS only: no YAML, no files, no printing.
-file(GLOB TDB_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_library(tdb_core STATIC ${TDB_CORE_SOURCES})
-target_include_directories(tdb_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(tdb_core PUBLIC Eigen3::Eigen PRIVATE SUNDIALS::cvodes)
+add_library(tdb_core STATIC
+  bearing_drag.cc
+  contact_laws.cc
+  end_face_friction.cc
+  metrics.cc
+  parallel_for.cc
+  parameters.cc
+  simulation.cc
+  thermal_network.cc
+  time_series.cc
+  touchdown_model.cc
+  whirl_spectrum.cc)
+add_library(tdb::core ALIAS tdb_core)
+target_include_directories(tdb_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(tdb_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE SUNDIALS::cvodes)
 tdb_warnings(tdb_core)

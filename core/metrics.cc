@@ -27,6 +27,14 @@ const char* WhirlStateName(WhirlState state) {
   return "unknown";
 }
 
+std::optional<WhirlState> WhirlStateFromName(std::string_view name) {
+  for (const WhirlState state : {WhirlState::kNoContact, WhirlState::kBouncing, WhirlState::kSynchronousWhirl,
+                                 WhirlState::kSubsynchronousWhip, WhirlState::kSupersynchronousWhirl,
+                                 WhirlState::kBackwardWhirl})
+    if (name == WhirlStateName(state)) return state;
+  return std::nullopt;
+}
+
 double DissipatedEnergy::Total() const {
   double total = 0;
   for (const auto& [name, value] : Named()) total += value;

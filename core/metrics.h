@@ -4,7 +4,9 @@
 
 #include <array>
 #include <limits>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -24,6 +26,7 @@ enum class WhirlState {
   kBackwardWhirl,          // whirl against the spin
 };
 const char* WhirlStateName(WhirlState state);  // "no_contact", "bouncing", "synchronous_whirl", ...
+std::optional<WhirlState> WhirlStateFromName(std::string_view name);  // the inverse of WhirlStateName
 
 // Work done by each dissipative mechanism since t = 0 [J] (MODEL §6).
 struct DissipatedEnergy {

@@ -4,7 +4,13 @@ find_package(NLopt 2.7 REQUIRED CONFIG HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTU
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
-file(GLOB TDB_OPTIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_library(tdb_optim STATIC ${TDB_OPTIM_SOURCES})
-target_link_libraries(tdb_optim PUBLIC tdb_core Threads::Threads PRIVATE NLopt::nlopt_cxx PkgConfig::IPOPT)
+add_library(tdb_optim STATIC
+  design_problem.cc
+  evaluator.cc
+  ipopt_adapter.cc
+  nlopt_adapter.cc
+  optimize_design.cc
+  optimizer.cc)
+add_library(tdb::optim ALIAS tdb_optim)
+target_link_libraries(tdb_optim PUBLIC tdb::core PRIVATE NLopt::nlopt_cxx PkgConfig::IPOPT)
 tdb_warnings(tdb_optim)

@@ -6,7 +6,7 @@
 #include <set>
 #include <sstream>
 
-#include "optim/parallel.h"
+#include "core/parallel_for.h"
 
 namespace tdb::optim {
 namespace {

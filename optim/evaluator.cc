@@ -4,7 +4,7 @@
 #include <exception>
 #include <utility>
 
-#include "optim/parallel.h"
+#include "core/parallel_for.h"
 
 namespace tdb::optim {
 namespace {

@@ -21,7 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "calibration/synthetic_data.h"
-#include "cli/study_schema.h"
+#include "study/model_keys.h"
 
 namespace {
 
@@ -183,7 +183,7 @@ TEST_F(CalibrateCli, RunRecoversTheTruthAndWritesItsFiles) {
   // calibrated.yaml: a simulate study with the fitted values, which `tdb check` accepts
   const std::string calibrated = Read(dir_ / "out" / "calibrated.yaml");
   EXPECT_THAT(calibrated, HasSubstr("kind: simulate"));
-  EXPECT_THAT(calibrated, HasSubstr("  kappa: " + tdb::cli::FormatNumber(c["estimates"][0]["value"].get<double>())));
+  EXPECT_THAT(calibrated, HasSubstr("  kappa: " + tdb::study::FormatNumber(c["estimates"][0]["value"].get<double>())));
   const Outcome check = Tdb({"check", "out/calibrated.yaml"});
   EXPECT_EQ(check.status, 0) << check.err;
   // the effective study repeats the run's input

@@ -17,7 +17,7 @@
 
 #include "calibration/synthetic_data.h"
 #include "cli/report.h"
-#include "cli/study_schema.h"
+#include "study/model_keys.h"
 #include "tests/cli/cli_test_support.h"
 #include "tests/cli/synthetic_drop_csv.h"
 #include "tests/cli/report_test_support.h"

@@ -29,7 +29,9 @@
 #include "cli/effective_study.h"
 #include "cli/progress_bar.h"
 #include "cli/study_loader.h"
-#include "cli/sweep.h"
+#include "cli/fingerprint.h"
+#include "cli/sweep_store.h"
+#include "study/sweep.h"
 
 extern char** environ;
 
@@ -157,8 +159,8 @@ TEST(SweepStudy, CasesInGridOrder) {
   EXPECT_EQ(cases[4].study.name, "g_case_004");
   EXPECT_EQ(cases[4].study.parameters.model.rotor.mass, 2);
   EXPECT_EQ(cases[4].study.parameters.model.tdb.width, 0.04);
-  EXPECT_EQ(CaseFolderName(7, 15), "007");
-  EXPECT_EQ(CaseFolderName(7, 10001), "00007");
+  EXPECT_EQ(CaseNumber(7, 15), "007");
+  EXPECT_EQ(CaseNumber(7, 10001), "00007");
   EXPECT_EQ(Fingerprint("a"), "af63dc4c8601ec8c");  // FNV-1a 64 test vector
 }
 
@@ -335,7 +337,7 @@ TEST_F(Sweep, ThreeSpeedSweepEqualsThreeSingleRuns) {
     o = Tdb({"run", "single.yaml", "--set", std::string("rotor.drop_speed=") + speeds[i], "-o", single, "--quiet",
              "--no-report"});
     ASSERT_EQ(o.status, 0) << o.err;
-    const fs::path folder = dir_ / "sweep" / "cases" / CaseFolderName(static_cast<std::size_t>(i), 3);
+    const fs::path folder = dir_ / "sweep" / "cases" / CaseNumber(static_cast<std::size_t>(i), 3);
     const Json expected = WithoutWallTime(ReadJson(dir_ / single / "summary.json")["metrics"]);
     // every metric, in the sweep summary and in the case's own summary
     EXPECT_EQ(WithoutWallTime(summary["cases"][static_cast<std::size_t>(i)]["metrics"]), expected);

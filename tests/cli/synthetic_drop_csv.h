@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "calibration/synthetic_data.h"
-#include "cli/study_schema.h"
+#include "study/model_keys.h"
 #include "core/parameters.h"
 
 namespace tdb_test {
@@ -30,8 +30,8 @@ inline std::string SyntheticDropCsv(double z_bias_m) {
   const auto* z = result.drop.Find("z");
   const auto* force = result.drop.Find("axial_force");
   for (std::size_t i = 0; i < z->times.size(); ++i)
-    csv += tdb::cli::FormatNumber(z->times[i]) + "," + tdb::cli::FormatNumber(z->values[i]) + "," +
-           tdb::cli::FormatNumber(force->values[i]) + "\n";
+    csv += tdb::study::FormatNumber(z->times[i]) + "," + tdb::study::FormatNumber(z->values[i]) + "," +
+           tdb::study::FormatNumber(force->values[i]) + "\n";
   return csv;
 }
 

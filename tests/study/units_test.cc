@@ -1,12 +1,12 @@
 // The unit conversion table of study files: each unit, a value, the SI result.
-#include "cli/units.h"
+#include "study/units.h"
 
 #include <cmath>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-namespace tdb::cli {
+namespace tdb::study {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -171,4 +171,4 @@ TEST(Units, DegreesAndRevolutions) {
 }
 
 }  // namespace
-}  // namespace tdb::cli
+}  // namespace tdb::study

@@ -1,4 +1,4 @@
-#include "cli/study_schema.h"
+#include "study/model_keys.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-namespace tdb::cli {
+namespace tdb::study {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
@@ -469,4 +469,4 @@ bool SameParameters(const StudyParameters& a, const StudyParameters& b) {
   return true;
 }
 
-}  // namespace tdb::cli
+}  // namespace tdb::study

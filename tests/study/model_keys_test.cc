@@ -1,12 +1,12 @@
 // The key registry: every contract key is there, with the right kind, and its accessor reaches its own field.
-#include "cli/study_schema.h"
+#include "study/model_keys.h"
 
 #include <set>
 #include <string>
 
 #include <gtest/gtest.h>
 
-namespace tdb::cli {
+namespace tdb::study {
 namespace {
 
 // INTERFACE.md "Model keys", verbatim
@@ -176,4 +176,4 @@ TEST(StudySchema, NumbersRoundTrip) {
 }
 
 }  // namespace
-}  // namespace tdb::cli
+}  // namespace tdb::study

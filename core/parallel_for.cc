@@ -1,13 +1,14 @@
-#include "optim/parallel.h"
+#include "core/parallel_for.h"
 
 #include <algorithm>
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
-namespace tdb::optim {
+namespace tdb {
 
 int ResolveThreadCount(int max_threads) {
   if (max_threads > 0) return max_threads;
@@ -39,10 +40,14 @@ void ParallelFor(std::size_t count, int max_threads, const std::function<void(st
   // the caller's thread works too
   std::vector<std::thread> pool;
   pool.reserve(threads - 1);
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
+  try {
+    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
+  } catch (const std::system_error&) {
+    // no more threads to be had: the ones started and this one do the work
+  }
   worker();
   for (std::thread& thread : pool) thread.join();
   if (first_error) std::rethrow_exception(first_error);
 }
 
-}  // namespace tdb::optim
+}  // namespace tdb

@@ -2,15 +2,15 @@
 //
 // Every model key has a physical dimension; a unit is accepted for a key only when it has the key's dimension,
 // so "0.3 rpm" for a clearance is an error that lists the units the key takes.
-#ifndef TDB_CLI_UNITS_H_
-#define TDB_CLI_UNITS_H_
+#ifndef TDB_STUDY_UNITS_H_
+#define TDB_STUDY_UNITS_H_
 
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
-namespace tdb::cli {
+namespace tdb::study {
 
 enum class Dimension {
   kDimensionless,
@@ -90,6 +90,6 @@ std::optional<NumberWithUnit> SplitNumberAndUnit(std::string_view text);
 // `text`, or nothing.
 std::optional<double> ParseNumber(std::string_view text);
 
-}  // namespace tdb::cli
+}  // namespace tdb::study
 
-#endif  // TDB_CLI_UNITS_H_
+#endif  // TDB_STUDY_UNITS_H_

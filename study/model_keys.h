@@ -3,8 +3,8 @@
 //
 // Defaults are read from default-constructed structs, never written here a second time, so core/parameters.h
 // stays the one place a default lives. The dotted names are the contract of INTERFACE.md.
-#ifndef TDB_CLI_STUDY_SCHEMA_H_
-#define TDB_CLI_STUDY_SCHEMA_H_
+#ifndef TDB_STUDY_MODEL_KEYS_H_
+#define TDB_STUDY_MODEL_KEYS_H_
 
 #include <functional>
 #include <limits>
@@ -13,10 +13,10 @@
 #include <string_view>
 #include <vector>
 
-#include "cli/units.h"
+#include "study/units.h"
 #include "core/parameters.h"
 
-namespace tdb::cli {
+namespace tdb::study {
 
 // Everything a study file sets that the core consumes.
 struct StudyParameters {
@@ -83,6 +83,6 @@ std::string FormatNumber(double value);
 // Whether two parameter sets agree on every registered key (the structs have no operator==).
 bool SameParameters(const StudyParameters& a, const StudyParameters& b);
 
-}  // namespace tdb::cli
+}  // namespace tdb::study
 
-#endif  // TDB_CLI_STUDY_SCHEMA_H_
+#endif  // TDB_STUDY_MODEL_KEYS_H_

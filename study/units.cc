@@ -1,4 +1,4 @@
-#include "cli/units.h"
+#include "study/units.h"
 
 #include <charconv>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "core/parameters.h"
 
-namespace tdb::cli {
+namespace tdb::study {
 namespace {
 
 bool IsDigit(char c) { return c >= '0' && c <= '9'; }
@@ -233,4 +233,4 @@ std::optional<NumberWithUnit> SplitNumberAndUnit(std::string_view text) {
   return NumberWithUnit{*number, std::string(text.substr(0, length)), std::string(rest)};
 }
 
-}  // namespace tdb::cli
+}  // namespace tdb::study

@@ -1,0 +1,42 @@
+// `kind: calibrate`: the calibrate section of a study, read strictly with located errors (its recordings loaded),
+// and written back for the effective study and `tdb init`.
+//
+//   calibrate:
+//     drops:                    # one per measured drop, fitted jointly
+//       - file: data/drop.csv   # relative to the study file (the effective study writes it absolute)
+//         set: {tdb.axial_clearance: 0.2 mm}   # the scenario it was measured at (model keys)
+//         columns: {t: {column: time, unit: ms}, z: {column: z_um, unit: um, offset: 0 um}, ...}
+//         duration: 60 ms       # optional: simulated time (default: the latest window end / last sample)
+//     parameters: [{key: contact.kappa, lower: 0.01 s/m, upper: 1 s/m, initial: 0.3 s/m, scale: linear|log}]
+//     time_series: [{channel: z, sigma: 1 um, from: 0 s, until: 60 ms, estimate_offset: true, drop: 0}]
+//     features: [{kind: first_axial_impact_time, sigma: 0.05 ms, drop: 0}]
+//     loss: {kind: none | huber | cauchy, scale: 3}
+//     max_iterations: 30
+//     relative_tolerance: 1e-6
+#ifndef TDB_CLI_CALIBRATE_SECTION_H_
+#define TDB_CLI_CALIBRATE_SECTION_H_
+
+#include <memory>
+#include <string>
+
+#include "cli/study_loader.h"
+
+namespace YAML {
+class Node;
+}
+
+namespace tdb::cli {
+
+// Reads the calibrate section `node` (at `line`/`column`, 1-based, of `source`) against the study's base
+// parameters; loads every CSV. Throws InputError with `FILE:LINE:COL: KEY: what is wrong`.
+std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YAML::Node& node, const std::string& source,
+                                                                 int line, int column,
+                                                                 const StudyParameters& base);
+
+// The calibrate section as the effective study writes it (SI, absolute file paths), or for `tdb init` an
+// example (definition == nullptr).
+std::string CalibrateSectionYaml(const CalibrateDefinition* definition);
+
+}  // namespace tdb::cli
+
+#endif  // TDB_CLI_CALIBRATE_SECTION_H_

@@ -1,0 +1,128 @@
+#include "cli/run_study.h"
+
+#include <fmt/format.h>
+
+#include "cli/atomic_file.h"
+#include "cli/calibrate_run.h"
+#include "cli/optimize_run.h"
+#include "cli/progress_bar.h"
+#include "cli/results_writer.h"
+#include "cli/sweep_store.h"
+#include "core/simulation.h"
+
+namespace tdb::cli {
+namespace {
+
+namespace cal = tdb::calibration;
+
+RunOutcome RunSimulate(const Study& study, const std::filesystem::path& folder, const RunStudyOptions& options) {
+  if (options.progress) options.progress->Start("drop", "drop", 1);
+  const SimulationResult result = Simulate(ResolveDerivedDefaults(study.parameters.model), study.parameters.options);
+  if (options.progress) {
+    options.progress->Advance();
+    options.progress->Finish();
+  }
+  WriteSimulationResults(folder, study, result);
+  RunOutcome outcome;
+  outcome.brief = result.BriefReport();
+  outcome.files = "study.yaml, summary.json, timeseries.csv";
+  switch (result.status) {
+    case SimulationStatus::kOk:
+      break;
+    case SimulationStatus::kInvalidInput:
+      outcome.status = RunStatus::kRejected;
+      outcome.problem = "the simulator rejected the study: " + result.message;
+      break;
+    case SimulationStatus::kIntegratorFailure:
+      outcome.status = RunStatus::kFailed;
+      outcome.problem = "the run failed: " + result.message;
+      break;
+  }
+  return outcome;
+}
+
+RunOutcome RunSweep(const Study& study, const std::filesystem::path& folder, const RunStudyOptions& options) {
+  const SweepRun sweep = RunSweepInFolder(study, folder, options.threads, options.progress);
+  RunOutcome outcome;
+  outcome.brief = sweep.result.BriefReport(study.name);
+  outcome.files = "study.yaml, summary.json, cases/NNN/ with each case's study.yaml, summary.json, timeseries.csv";
+  if (!sweep.result.ok) {
+    outcome.status = RunStatus::kFailed;
+    outcome.problem = "the sweep ran with failures: " + sweep.result.message;
+  }
+  return outcome;
+}
+
+RunOutcome RunOptimizeStudy(const Study& study, const std::filesystem::path& folder,
+                            const RunStudyOptions& options) {
+  OptimizeRunOptions run_options;
+  run_options.threads = options.threads > 1 ? options.threads : 0;
+  run_options.on_evaluation = options.say;
+  const OptimizeRunOutcome result = RunOptimize(study, folder, run_options);
+  RunOutcome outcome;
+  outcome.brief = result.brief;
+  outcome.files = "study.yaml, evaluations.csv, summary.json, best.yaml, scenarios/NAME/ with the baseline and optimum "
+                  "drops";
+  if (!result.ok) {
+    outcome.status = RunStatus::kFailed;
+    outcome.problem = "the optimization failed: " + result.message;
+  }
+  return outcome;
+}
+
+RunOutcome RunCalibrateStudy(const Study& study, const std::filesystem::path& folder,
+                             const RunStudyOptions& options) {
+  if (options.say)
+    options.say(fmt::format("tdb: fitting {} parameter(s) to {} drop(s)...\n", study.calibrate->parameters.size(),
+                            study.calibrate->drops.size()));
+  const cal::CalibrationResult result = RunCalibrate(study, folder);
+  RunOutcome outcome;
+  outcome.brief = result.BriefReport();
+  outcome.files = std::string("study.yaml, summary.json, traces.csv") + (result.ok() ? ", calibrated.yaml" : "");
+  if (result.status == cal::CalibrationStatus::kInvalidInput) {
+    outcome.status = RunStatus::kRejected;
+    outcome.problem = "the calibration rejected the study: " + result.message;
+  } else if (!result.ok()) {
+    outcome.status = RunStatus::kFailed;
+    outcome.problem = "the fit failed: " + result.message;
+  }
+  return outcome;
+}
+
+}  // namespace
+
+RunOutcome RunStudy(const Study& study, const std::filesystem::path& folder, const RunStudyOptions& options) {
+  CreateFolder(folder);
+  WriteEffectiveStudy(folder, study);
+  RunOutcome outcome;
+  switch (study.kind) {
+    case StudyKind::kSimulate:
+      outcome = RunSimulate(study, folder, options);
+      break;
+    case StudyKind::kSweep:
+      outcome = RunSweep(study, folder, options);
+      break;
+    case StudyKind::kOptimize:
+      outcome = RunOptimizeStudy(study, folder, options);
+      break;
+    case StudyKind::kCalibrate:
+      outcome = RunCalibrateStudy(study, folder, options);
+      break;
+  }
+  if (!outcome.brief.empty() && outcome.brief.back() != '\n') outcome.brief += '\n';
+  return outcome;
+}
+
+int ExitCodeOf(RunStatus status) {
+  switch (status) {
+    case RunStatus::kOk:
+      return kExitOk;
+    case RunStatus::kRejected:
+      return kExitBadInput;
+    case RunStatus::kFailed:
+      return kExitRunFailed;
+  }
+  return kExitInternal;
+}
+
+}  // namespace tdb::cli
