@@ -46,6 +46,7 @@ add_subdirectory(optim)
 add_subdirectory(calibration)
 add_subdirectory(study)
 add_subdirectory(cli)
+add_subdirectory(report)
 
 include(CTest)
 if(BUILD_TESTING)

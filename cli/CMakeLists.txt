@@ -24,19 +24,13 @@ add_library(tdb_cli STATIC
   bench.cc
   calibrate_run.cc
   calibrate_section.cc
+  csv.cc
   effective_study.cc
-  gnuplot.cc
   json_codec.cc
   measured_data.cc
   optimize_run.cc
   optimize_study.cc
   progress_bar.cc
-  report.cc
-  report_calibrate.cc
-  report_html.cc
-  report_optimize.cc
-  report_simulate.cc
-  report_sweep.cc
   results_writer.cc
   run_study.cc
   study_loader.cc
@@ -47,14 +41,14 @@ add_library(tdb::cli ALIAS tdb_cli)
 target_include_directories(tdb_cli PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(tdb_cli
   PUBLIC tdb::study fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp OpenSSL::Crypto)
+  PRIVATE yaml-cpp)
 # on this one file only, so that a new git revision recompiles one file
 set_source_files_properties(version.cc PROPERTIES COMPILE_DEFINITIONS
   "TDB_VERSION=\"${PROJECT_VERSION}\";TDB_GIT_REVISION=\"${TDB_GIT_REVISION}\"")
 tdb_warnings(tdb_cli)
 
 add_executable(tdb main.cc)
-target_link_libraries(tdb PRIVATE tdb::cli CLI11::CLI11)
+target_link_libraries(tdb PRIVATE tdb::cli tdb::report CLI11::CLI11)
 tdb_warnings(tdb)
 
 # writes the synthetic example recordings of studies/data/ (their header comments give the command)

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/atomic_file.h"
+#include "cli/csv.h"
 #include "cli/effective_study.h"
 #include "cli/results_writer.h"
 #include "study/calibrate_problem.h"
@@ -109,7 +110,7 @@ std::string TracesCsv(const cal::CalibrationResult& result) {
   std::string out = "drop,drop_name,channel,unit,t [s],measured,simulated_initial,simulated_fitted\n";
   for (const cal::Trace& trace : result.traces)
     for (std::size_t i = 0; i < trace.times.size(); ++i)
-      out += fmt::format("{},{},{},{},{},{},{},{}\n", trace.drop, trace.drop_name, trace.channel, trace.unit,
+      out += fmt::format("{},{},{},{},{},{},{},{}\n", trace.drop, CsvField(trace.drop_name), trace.channel, trace.unit,
                          FormatNumber(trace.times[i]), FormatNumber(trace.measured[i]),
                          FormatNumber(trace.initial_simulated[i]), FormatNumber(trace.simulated[i]));
   return out;

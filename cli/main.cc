@@ -19,9 +19,9 @@
 #include "cli/bench.h"
 #include "cli/effective_study.h"
 #include "cli/embedded_study.h"
-#include "cli/gnuplot.h"
+#include "report/gnuplot.h"
 #include "cli/progress_bar.h"
-#include "cli/report.h"
+#include "report/report.h"
 #include "cli/run_study.h"
 #include "cli/study_loader.h"
 #include "cli/version.h"
@@ -35,16 +35,16 @@ namespace {
 // losing anything.
 int WriteReport(const std::filesystem::path& folder, bool quiet, bool pdf, int exit_code) {
   try {
-    const ReportOutcome outcome = BuildReport(folder);
+    const report::ReportOutcome outcome = report::BuildReport(folder);
     if (!quiet) std::cout << "report: " << outcome.path.string() << "\n";
     if (pdf) {
-      const std::filesystem::path printed = PrintReportPdf(outcome.path);
+      const std::filesystem::path printed = report::PrintReportPdf(outcome.path);
       if (!quiet) std::cout << "report: " << printed.string() << "\n";
     }
     return exit_code;
-  } catch (const PlotError& e) {
+  } catch (const report::PlotError& e) {
     std::cerr << "tdb: report.html not written: " << e.what() << "\n";
-  } catch (const PdfError& e) {
+  } catch (const report::PdfError& e) {
     std::cerr << "tdb: report.pdf not written: " << e.what() << "\n";
   }
   return exit_code == kExitOk ? kExitInternal : exit_code;
@@ -150,15 +150,15 @@ int Report(const std::string& folder, bool pdf) {
     return kExitBadInput;
   }
   try {
-    const ReportOutcome outcome = BuildReport(folder);
+    const report::ReportOutcome outcome = report::BuildReport(folder);
     std::cout << "report: " << outcome.path.string() << " (" << outcome.plots << " plots)\n";
     for (const std::string& missing : outcome.missing) std::cerr << "tdb report: the run did not write " << missing << "\n";
-    if (pdf) std::cout << "report: " << PrintReportPdf(outcome.path).string() << "\n";
+    if (pdf) std::cout << "report: " << report::PrintReportPdf(outcome.path).string() << "\n";
     return kExitOk;
-  } catch (const PlotError& e) {
+  } catch (const report::PlotError& e) {
     std::cerr << "tdb report: " << e.what() << "\n";
     return kExitInternal;
-  } catch (const PdfError& e) {
+  } catch (const report::PdfError& e) {
     std::cerr << "tdb report: " << e.what() << "\n";
     return kExitInternal;
   }

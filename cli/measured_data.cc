@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "cli/csv.h"
 #include "cli/study_loader.h"
 #include "study/model_keys.h"
 
@@ -23,23 +24,10 @@ std::string Trim(std::string_view text) {
   return std::string(text);
 }
 
-struct Cell {
-  std::string text;
-  int column = 1;  // 1-based character column where the cell starts
-};
-
-std::vector<Cell> SplitCells(const std::string& line) {
-  std::vector<Cell> cells;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    const std::size_t end = comma == std::string::npos ? line.size() : comma;
-    std::size_t first = start;
-    while (first < end && (line[first] == ' ' || line[first] == '\t')) ++first;
-    cells.push_back({Trim(std::string_view(line).substr(start, end - start)), static_cast<int>(first) + 1});
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
+// the cells of a line, each without its surrounding blanks
+std::vector<CsvCell> SplitCells(const std::string& line) {
+  std::vector<CsvCell> cells = SplitCsvCells(line);
+  for (CsvCell& cell : cells) cell.text = Trim(cell.text);
   return cells;
 }
 
@@ -71,8 +59,8 @@ CsvTable ReadCsvTable(const std::string& path) {
     const std::string trimmed = Trim(line);
     if (!have_header) {
       if (trimmed.empty() || trimmed[0] == '#') continue;  // provenance comments at the top
-      const std::vector<Cell> cells = SplitCells(line);
-      for (const Cell& cell : cells) {
+      const std::vector<CsvCell> cells = SplitCells(line);
+      for (const CsvCell& cell : cells) {
         if (cell.text.empty()) Fail(path, number, cell.column, "header: empty column name");
         for (std::size_t i = 0; i < table.names.size(); ++i)
           if (table.names[i] == cell.text)
@@ -91,7 +79,7 @@ CsvTable ReadCsvTable(const std::string& path) {
     if (trimmed.empty()) continue;  // a blank line (e.g. at the end)
     if (trimmed[0] == '#')
       Fail(path, number, 1, "comment lines are allowed only at the top of the file, before the header");
-    const std::vector<Cell> cells = SplitCells(line);
+    const std::vector<CsvCell> cells = SplitCells(line);
     const std::size_t row = table.columns.empty() ? 0 : table.columns[0].size();
     if (cells.size() != table.names.size())
       Fail(path, number, cells.size() < table.names.size() ? static_cast<int>(line.size()) + 1

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/atomic_file.h"
+#include "cli/csv.h"
 #include "cli/effective_study.h"
 #include "cli/fingerprint.h"
 #include "cli/results_writer.h"
@@ -40,40 +41,6 @@ std::string MetricUnit(const std::string& name) {
     if (base.size() > suffix.size() && base.compare(base.size() - suffix.size(), suffix.size(), suffix) == 0)
       return unit;
   return "-";
-}
-
-std::string Quote(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"') out += '"';
-    out += (c == '\n' || c == '\r') ? ' ' : c;
-  }
-  return out + "\"";
-}
-
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        fields.back() += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        fields.back() += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      fields.emplace_back();
-    } else {
-      fields.back() += c;
-    }
-  }
-  return fields;
 }
 
 double ParseCell(const std::string& text) {
@@ -120,7 +87,7 @@ std::string CsvRow(const CsvLayout& layout, const optim::DesignEvaluationRecord&
   for (const double c : r.constraint_values) cells.push_back(Num(c));
   cells.push_back(r.feasible ? "1" : "0");
   cells.push_back(r.ok ? "ok" : "failed");
-  cells.push_back(Quote(r.message));
+  cells.push_back(CsvField(r.message, /*always=*/true));
   for (const ScenarioOutcome& s : *r.scenarios) {
     cells.push_back(SimulationStatusName(s.status));
     for (const std::string& m : layout.metric_names) {
@@ -155,13 +122,13 @@ std::vector<optim::DesignSeed> ReadSeeds(const std::string& path, const std::str
         "evaluations cannot be replayed; use another -o, or delete the file to start again",
         path, line.rfind("# study-hash: ", 0) == 0 ? line.substr(14) : "no study hash", hash));
   std::getline(in, line);
-  if (SplitCsv(line) != layout.header)
+  if (SplitCsvLine(line) != layout.header)
     throw InputError(fmt::format("{}: its columns do not match this study's; use another -o", path));
   const std::size_t n = problem.variables.size();
   const std::size_t first_scenario = 1 + n + 1 + problem.constraints.size() + 3;
   while (std::getline(in, line)) {
     if (line.empty()) continue;
-    const std::vector<std::string> cells = SplitCsv(line);
+    const std::vector<std::string> cells = SplitCsvLine(line);
     if (cells.size() != layout.header.size()) break;  // a torn last line cannot happen (atomic), but be safe
     optim::DesignSeed seed;
     for (std::size_t j = 0; j < n; ++j) seed.x_si.push_back(ParseCell(cells[1 + j]));

@@ -1,4 +1,4 @@
-#include "cli/report.h"
+#include "report/report.h"
 
 #include <cstdlib>
 
@@ -6,11 +6,11 @@
 #include <openssl/evp.h>
 
 #include "cli/atomic_file.h"
-#include "cli/report_html.h"
-#include "cli/report_kinds.h"
+#include "report/html.h"
+#include "report/kinds.h"
 #include "cli/study_loader.h"
 
-namespace tdb::cli {
+namespace tdb::report {
 namespace {
 
 namespace fs = std::filesystem;
@@ -99,4 +99,4 @@ fs::path PrintReportPdf(const fs::path& html) {
   return pdf;
 }
 
-}  // namespace tdb::cli
+}  // namespace tdb::report

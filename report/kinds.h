@@ -1,18 +1,18 @@
 // The body of each study kind's design-review report, built from what its run wrote in the folder. Each one
 // lists in `missing` what an interrupted run did not write and shows what it did; none throws for a missing
 // file (only PlotError when gnuplot is absent).
-#ifndef TDB_CLI_REPORT_KINDS_H_
-#define TDB_CLI_REPORT_KINDS_H_
+#ifndef TDB_REPORT_KINDS_H_
+#define TDB_REPORT_KINDS_H_
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include "cli/gnuplot.h"
-#include "cli/report_html.h"
+#include "report/gnuplot.h"
+#include "report/html.h"
 #include "cli/study_loader.h"
 
-namespace tdb::cli::report {
+namespace tdb::report {
 
 struct KindReport {
   std::string body;                  // HTML sections (<h2>...) between the title block and the provenance
@@ -34,6 +34,6 @@ KindReport SweepReport(const std::filesystem::path& folder, const Study& study, 
 KindReport OptimizeReport(const std::filesystem::path& folder, const Study& study, const Json& summary);
 KindReport CalibrateReport(const std::filesystem::path& folder, const Study& study, const Json& summary);
 
-}  // namespace tdb::cli::report
+}  // namespace tdb::report
 
-#endif  // TDB_CLI_REPORT_KINDS_H_
+#endif  // TDB_REPORT_KINDS_H_

@@ -17,13 +17,13 @@
 
 #include <fmt/format.h>
 
-#include "cli/gnuplot.h"
-#include "cli/report_kinds.h"
+#include "report/gnuplot.h"
+#include "report/kinds.h"
 #include "study/model_keys.h"
 #include "study/sweep.h"
 #include "core/parameters.h"
 
-namespace tdb::cli::report {
+namespace tdb::report {
 namespace {
 
 namespace fs = std::filesystem;
@@ -837,4 +837,4 @@ KindReport SweepReport(const fs::path& folder, const Study& study, const Json& s
   return report;
 }
 
-}  // namespace tdb::cli::report
+}  // namespace tdb::report

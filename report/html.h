@@ -1,9 +1,9 @@
 // Building blocks of the design-review report shared by every study kind: reading what a run wrote, HTML
 // escaping and number formatting, the verdict table, the inputs table, time-series files and the page frame.
-// Each kind's body lives in its own file (report_simulate.cc, report_sweep.cc, report_optimize.cc,
-// report_calibrate.cc); report.cc puts the page together.
-#ifndef TDB_CLI_REPORT_HTML_H_
-#define TDB_CLI_REPORT_HTML_H_
+// Each kind's body lives in its own file (simulate.cc, sweep.cc, optimize.cc, calibrate.cc); report.cc puts the
+// page together. The reports are the edge's too: they read what the command line wrote, with its vocabulary.
+#ifndef TDB_REPORT_HTML_H_
+#define TDB_REPORT_HTML_H_
 
 #include <filesystem>
 #include <optional>
@@ -15,8 +15,9 @@
 
 #include "cli/study_loader.h"
 
-namespace tdb::cli::report {
+namespace tdb::report {
 
+using namespace ::tdb::cli;
 using Json = nlohmann::json;
 
 // The whole file, or nothing when it cannot be opened.
@@ -98,6 +99,6 @@ std::string ProvenanceHtml(const Json& summary, const std::string& study_text);
 // The complete page around a body: DOCTYPE, inline print-friendly CSS, no external resource.
 std::string PageHtml(const std::string& title, const std::string& body);
 
-}  // namespace tdb::cli::report
+}  // namespace tdb::report
 
-#endif  // TDB_CLI_REPORT_HTML_H_
+#endif  // TDB_REPORT_HTML_H_

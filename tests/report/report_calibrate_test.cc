@@ -16,11 +16,11 @@
 #include <nlohmann/json.hpp>
 
 #include "calibration/synthetic_data.h"
-#include "cli/report.h"
+#include "report/report.h"
 #include "study/model_keys.h"
 #include "tests/cli/cli_test_support.h"
 #include "tests/cli/synthetic_drop_csv.h"
-#include "tests/cli/report_test_support.h"
+#include "tests/report/report_test_support.h"
 
 namespace {
 
@@ -104,7 +104,7 @@ void ExpectNear(const std::string& text, double expected, double tolerance, cons
 }
 
 TEST_F(ReportCalibrateTest, IsWellFormedSelfContainedAndHasItsSections) {
-  const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(run_);
+  const tdb::report::ReportOutcome outcome = tdb::report::BuildReport(run_);
   EXPECT_TRUE(outcome.missing.empty());
   const std::string html = Read(outcome.path);
   tdb_test::ExpectWellFormedAndSelfContained(html);
@@ -121,7 +121,7 @@ TEST_F(ReportCalibrateTest, IsWellFormedSelfContainedAndHasItsSections) {
 }
 
 TEST_F(ReportCalibrateTest, HasFivePlotsEachAValidLightSvgWithLabelledAxes) {
-  const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(run_);
+  const tdb::report::ReportOutcome outcome = tdb::report::BuildReport(run_);
   EXPECT_EQ(outcome.plots, 5);
   const std::string html = Read(outcome.path);
   const std::vector<std::string> svgs = tdb_test::SvgElements(html);
@@ -141,7 +141,7 @@ TEST_F(ReportCalibrateTest, HasFivePlotsEachAValidLightSvgWithLabelledAxes) {
 }
 
 TEST_F(ReportCalibrateTest, ParameterTableShowsEachEstimateWithItsStandardErrorAndInterval) {
-  const std::string html = Read(tdb::cli::BuildReport(run_).path);
+  const std::string html = Read(tdb::report::BuildReport(run_).path);
   const nlohmann::json& estimates = summary_["calibrate"]["estimates"];
   ASSERT_EQ(estimates.size(), 2u);
   for (const nlohmann::json& e : estimates) {
@@ -172,7 +172,7 @@ TEST_F(ReportCalibrateTest, ParameterTableShowsEachEstimateWithItsStandardErrorA
 }
 
 TEST_F(ReportCalibrateTest, CorrelationMatrixHasPByPCellsWithOneOnTheDiagonal) {
-  const std::string html = Read(tdb::cli::BuildReport(run_).path);
+  const std::string html = Read(tdb::report::BuildReport(run_).path);
   const int p = summary_["calibrate"]["fitted_count"];
   ASSERT_EQ(p, 3);  // two parameters and the z offset
   EXPECT_EQ(Count(html, "<td class=\"corr"), p * p);
@@ -191,7 +191,7 @@ TEST_F(ReportCalibrateTest, CorrelationMatrixHasPByPCellsWithOneOnTheDiagonal) {
 
 TEST_F(ReportCalibrateTest, VerdictsFollowTheSummary) {
   // the fit of synthetic data at its own noise: converged, residuals at about 1 sigma, nothing on a bound
-  const std::string html = Read(tdb::cli::BuildReport(run_).path);
+  const std::string html = Read(tdb::report::BuildReport(run_).path);
   EXPECT_THAT(Row(html, "fit"), HasSubstr("class=\"pass\""));
   EXPECT_THAT(Row(html, "residual RMS of z"), HasSubstr("class=\"pass\""));
   EXPECT_THAT(Row(html, "estimates on a bound"), HasSubstr("class=\"pass\""));
@@ -206,7 +206,7 @@ TEST_F(ReportCalibrateTest, VerdictsFollowTheSummary) {
   c["residual_rms"][1]["normalized_rms"] = 8.0;
   c["status"] = "no_convergence";
   Write(edited / "summary.json", summary.dump());
-  const std::string review = Read(tdb::cli::BuildReport(edited).path);
+  const std::string review = Read(tdb::report::BuildReport(edited).path);
   EXPECT_THAT(Row(review, "fit"), HasSubstr("class=\"review\""));
   EXPECT_THAT(Row(review, "estimates on a bound"), HasSubstr("class=\"review\""));
   EXPECT_THAT(Row(review, "estimates on a bound"), HasSubstr("contact.kappa"));
@@ -218,7 +218,7 @@ TEST_F(ReportCalibrateTest, VerdictsFollowTheSummary) {
 
 TEST_F(ReportCalibrateTest, AnInterruptedRunGetsAReportThatSaysWhatIsMissing) {
   const fs::path partial = PartialCopy("partial", {"study.yaml"});
-  const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(partial);
+  const tdb::report::ReportOutcome outcome = tdb::report::BuildReport(partial);
   ASSERT_EQ(outcome.missing.size(), 3u);
   EXPECT_EQ(outcome.plots, 0);
   const std::string html = Read(outcome.path);
@@ -236,7 +236,7 @@ TEST_F(ReportCalibrateTest, AnInterruptedRunGetsAReportThatSaysWhatIsMissing) {
 
 TEST_F(ReportCalibrateTest, ARunWithoutTracesStillShowsTheEstimates) {
   const fs::path partial = PartialCopy("no_traces", {"study.yaml", "summary.json", "calibrated.yaml"});
-  const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(partial);
+  const tdb::report::ReportOutcome outcome = tdb::report::BuildReport(partial);
   ASSERT_EQ(outcome.missing.size(), 1u);
   EXPECT_THAT(outcome.missing[0], HasSubstr("traces.csv"));
   EXPECT_EQ(outcome.plots, 1);  // the cost history only
@@ -248,7 +248,7 @@ TEST_F(ReportCalibrateTest, ARunWithoutTracesStillShowsTheEstimates) {
 
 TEST_F(ReportCalibrateTest, RendersInHeadlessChromiumAsANonBlankPage) {
   if (!tdb_test::ChromiumInstalled()) GTEST_SKIP() << "chromium is not installed (scripts/test.sh installs it)";
-  const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(run_);
+  const tdb::report::ReportOutcome outcome = tdb::report::BuildReport(run_);
   tdb_test::ExpectRendersNonBlank(outcome.path, root_ / "render");
 }
 

@@ -1,15 +1,15 @@
 // The design-review report: DIR/report.html, one self-contained file (plots inline as SVG, no external fonts,
 // scripts or links, print-friendly) built from what a run wrote in DIR, so that `tdb report DIR` rebuilds it
 // for a finished or an interrupted run.
-#ifndef TDB_CLI_REPORT_H_
-#define TDB_CLI_REPORT_H_
+#ifndef TDB_REPORT_REPORT_H_
+#define TDB_REPORT_REPORT_H_
 
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-namespace tdb::cli {
+namespace tdb::report {
 
 // The PDF of the report could not be printed (Chromium missing or failing); report.html itself is written.
 class PdfError : public std::runtime_error {
@@ -35,6 +35,6 @@ std::filesystem::path PrintReportPdf(const std::filesystem::path& report_html);
 // Lower-case hex SHA-256 of a text, for the report's provenance.
 std::string Sha256Hex(const std::string& text);
 
-}  // namespace tdb::cli
+}  // namespace tdb::report
 
-#endif  // TDB_CLI_REPORT_H_
+#endif  // TDB_REPORT_REPORT_H_

@@ -4,10 +4,10 @@
 
 #include <fmt/format.h>
 
-#include "cli/gnuplot.h"
-#include "cli/report_kinds.h"
+#include "report/gnuplot.h"
+#include "report/kinds.h"
 
-namespace tdb::cli::report {
+namespace tdb::report {
 namespace {
 
 std::string HeadlineHtml(const Json& m) {
@@ -143,4 +143,4 @@ KindReport SimulateReport(const std::filesystem::path& folder, const Study& stud
   return report;
 }
 
-}  // namespace tdb::cli::report
+}  // namespace tdb::report

@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/cli/cli_test_support.h"
-#include "tests/cli/report_test_support.h"
+#include "tests/report/report_test_support.h"
 
 namespace tdb::cli {
 namespace {

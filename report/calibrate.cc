@@ -18,12 +18,13 @@
 
 #include "calibration/calibration.h"
 #include "calibration/features.h"
-#include "study/study.h"
-#include "cli/gnuplot.h"
-#include "cli/report_kinds.h"
+#include "cli/csv.h"
+#include "report/gnuplot.h"
+#include "report/kinds.h"
 #include "study/model_keys.h"
+#include "study/study.h"
 
-namespace tdb::cli::report {
+namespace tdb::report {
 namespace {
 
 namespace fs = std::filesystem;
@@ -87,8 +88,9 @@ struct TraceSeries {
 };
 
 // Per drop and channel in the order of the file. Its header is
-// `drop,drop_name,channel,unit,t [s],measured,simulated_initial,simulated_fitted`; the name (a file name) is
-// not quoted, so a comma in it shifts the cells: the numbers are read from the end of the line.
+// `drop,drop_name,channel,unit,t [s],measured,simulated_initial,simulated_fitted`; the name (a file name) is quoted
+// when it needs to be, but files of earlier versions did not quote it, so that a comma in it shifted the cells:
+// the numbers are read from the end of the line.
 std::vector<TraceSeries> ParseTraces(const std::string& text) {
   std::vector<TraceSeries> traces;
   std::map<std::pair<std::size_t, std::string>, std::size_t> index;
@@ -96,12 +98,7 @@ std::vector<TraceSeries> ParseTraces(const std::string& text) {
   std::string line;
   std::getline(in, line);  // the header
   while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::vector<std::string> cells(1);
-    for (char c : line) {
-      if (c == ',') cells.emplace_back();
-      else cells.back() += c;
-    }
+    const std::vector<std::string> cells = SplitCsvLine(line);
     if (cells.size() < 8) continue;
     const std::size_t n = cells.size();
     double numbers[4];
@@ -718,4 +715,4 @@ KindReport CalibrateReport(const fs::path& folder, const Study& study, const Jso
   return report;
 }
 
-}  // namespace tdb::cli::report
+}  // namespace tdb::report

@@ -1,4 +1,4 @@
-#include "cli/report_html.h"
+#include "report/html.h"
 
 #include <chrono>
 #include <cmath>
@@ -10,11 +10,12 @@
 
 #include <fmt/format.h>
 
-#include "cli/report.h"
+#include "cli/csv.h"
+#include "report/report.h"
 #include "study/model_keys.h"
 #include "study/units.h"
 
-namespace tdb::cli::report {
+namespace tdb::report {
 
 std::optional<std::string> ReadText(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -63,22 +64,6 @@ const std::vector<double>* Table::Column(const std::string& name) const {
     if (names[i] == name) return &columns[i];
   return nullptr;
 }
-
-namespace {
-
-// One CSV line split at commas outside double quotes.
-std::vector<std::string> SplitCsvLine(const std::string& line) {
-  std::vector<std::string> cells(1);
-  bool quoted = false;
-  for (char c : line) {
-    if (c == '"') quoted = !quoted;
-    else if (c == ',' && !quoted) cells.emplace_back();
-    else if (c != '\r') cells.back() += c;
-  }
-  return cells;
-}
-
-}  // namespace
 
 Table ParseCsv(const std::string& text) {
   Table table;
@@ -290,4 +275,4 @@ std::string PageHtml(const std::string& title, const std::string& body) {
          "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n" + body + "</body>\n</html>\n";
 }
 
-}  // namespace tdb::cli::report
+}  // namespace tdb::report

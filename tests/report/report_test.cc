@@ -10,9 +10,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "cli/report.h"
+#include "report/report.h"
 #include "tests/cli/cli_test_support.h"
-#include "tests/cli/report_test_support.h"
+#include "tests/report/report_test_support.h"
 
 namespace {
 
@@ -40,7 +40,7 @@ class ReportTest : public ::testing::Test {
 fs::path ReportTest::run_;
 
 TEST_F(ReportTest, IsWellFormedSelfContainedAndHasItsSections) {
-  const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(run_);
+  const tdb::report::ReportOutcome outcome = tdb::report::BuildReport(run_);
   EXPECT_TRUE(outcome.missing.empty());
   const std::string html = Read(outcome.path);
   tdb_test::ExpectWellFormedAndSelfContained(html);
@@ -53,7 +53,7 @@ TEST_F(ReportTest, IsWellFormedSelfContainedAndHasItsSections) {
 }
 
 TEST_F(ReportTest, HasTheSixPanelsEachAValidSvgWithLabelledAxes) {
-  const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(run_);
+  const tdb::report::ReportOutcome outcome = tdb::report::BuildReport(run_);
   EXPECT_EQ(outcome.plots, 6);
   const std::string html = Read(outcome.path);
   const std::vector<std::string> svgs = tdb_test::SvgElements(html);
@@ -72,7 +72,7 @@ TEST_F(ReportTest, AnInterruptedRunGetsAReportThatSaysWhatIsMissing) {
   const fs::path partial = run_.parent_path() / "partial";
   fs::create_directories(partial);
   fs::copy_file(run_ / "study.yaml", partial / "study.yaml");
-  const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(partial);
+  const tdb::report::ReportOutcome outcome = tdb::report::BuildReport(partial);
   ASSERT_EQ(outcome.missing.size(), 2u);
   EXPECT_EQ(outcome.plots, 0);
   const std::string html = Read(outcome.path);
@@ -84,7 +84,7 @@ TEST_F(ReportTest, AnInterruptedRunGetsAReportThatSaysWhatIsMissing) {
 
 TEST_F(ReportTest, RendersInHeadlessChromiumAsANonBlankPage) {
   if (!tdb_test::ChromiumInstalled()) GTEST_SKIP() << "chromium is not installed (scripts/test.sh installs it)";
-  const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(run_);
+  const tdb::report::ReportOutcome outcome = tdb::report::BuildReport(run_);
   tdb_test::ExpectRendersNonBlank(outcome.path, run_.parent_path() / "render");
 }
 

@@ -1,4 +1,4 @@
-#include "cli/gnuplot.h"
+#include "report/gnuplot.h"
 
 #include <cstdio>
 #include <cstdlib>
@@ -9,7 +9,7 @@
 
 #include <fmt/format.h>
 
-namespace tdb::cli {
+namespace tdb::report {
 namespace {
 
 namespace fs = std::filesystem;
@@ -112,4 +112,4 @@ std::string RenderSvg(const Plot& plot) {
   return InlineSvg(svg);
 }
 
-}  // namespace tdb::cli
+}  // namespace tdb::report

@@ -8,10 +8,10 @@
 
 #include <fmt/format.h>
 
-#include "cli/report_kinds.h"
+#include "report/kinds.h"
 #include "study/model_keys.h"
 
-namespace tdb::cli::report {
+namespace tdb::report {
 namespace {
 
 namespace fs = std::filesystem;
@@ -307,4 +307,4 @@ KindReport OptimizeReport(const fs::path& folder, const Study& study, const Json
   return report;
 }
 
-}  // namespace tdb::cli::report
+}  // namespace tdb::report

@@ -12,9 +12,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "cli/report.h"
+#include "report/report.h"
 #include "tests/cli/cli_test_support.h"
-#include "tests/cli/report_test_support.h"
+#include "tests/report/report_test_support.h"
 
 namespace {
 
@@ -74,7 +74,7 @@ TEST_F(ReportOptimizeTest, IsWrittenByTheRunWellFormedAndHasItsSections) {
 }
 
 TEST_F(ReportOptimizeTest, HasTheHistoryAndTheOverlaidDropsEachAValidSvgWithLabelledAxes) {
-  const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(dir_ / "run");
+  const tdb::report::ReportOutcome outcome = tdb::report::BuildReport(dir_ / "run");
   EXPECT_TRUE(outcome.missing.empty());
   // convergence, variables, one constraint; per scenario radial force, orbit, inner-ring temperature
   EXPECT_EQ(outcome.plots, 3 + 2 * 3);
@@ -96,7 +96,7 @@ TEST_F(ReportOptimizeTest, AnInterruptedOptimizationSaysWhatIsMissingAndShowsIts
   fs::create_directories(partial);
   fs::copy_file(dir_ / "run" / "study.yaml", partial / "study.yaml");
   fs::copy_file(dir_ / "run" / "evaluations.csv", partial / "evaluations.csv");
-  const tdb::cli::ReportOutcome outcome = tdb::cli::BuildReport(partial);
+  const tdb::report::ReportOutcome outcome = tdb::report::BuildReport(partial);
   ASSERT_EQ(outcome.missing.size(), 1u);
   EXPECT_THAT(outcome.missing[0], HasSubstr("summary.json"));
   EXPECT_EQ(outcome.plots, 3);  // the history, from evaluations.csv

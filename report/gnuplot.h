@@ -1,12 +1,12 @@
 // Plots for the design-review report, drawn by gnuplot (Debian's gnuplot-nox) as SVG and inlined.
-#ifndef TDB_CLI_GNUPLOT_H_
-#define TDB_CLI_GNUPLOT_H_
+#ifndef TDB_REPORT_GNUPLOT_H_
+#define TDB_REPORT_GNUPLOT_H_
 
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-namespace tdb::cli {
+namespace tdb::report {
 
 // gnuplot is missing or failed; the message names the package to install.
 class PlotError : public std::runtime_error {
@@ -38,6 +38,6 @@ std::string RenderSvg(const Plot& plot);
 // Keeps at most `limit` rows of equally spaced samples (always the first and last), so plots stay light.
 std::vector<std::size_t> Thin(std::size_t rows, std::size_t limit);
 
-}  // namespace tdb::cli
+}  // namespace tdb::report
 
-#endif  // TDB_CLI_GNUPLOT_H_
+#endif  // TDB_REPORT_GNUPLOT_H_
