@@ -48,6 +48,14 @@ add_subdirectory(study)
 add_subdirectory(cli)
 add_subdirectory(report)
 
+# `cmake --install build --prefix P`: P/bin/tdb with the example studies (and their recordings) in
+# P/share/tdb/studies and the documents in P/share/doc/tdb; the default study is compiled into the program, so
+# `P/bin/tdb run` works from any folder. At run time the reports need gnuplot (and --pdf Chromium) on PATH.
+include(GNUInstallDirs)
+install(TARGETS tdb tdb_make_calibration_data RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY studies/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tdb/studies)
+install(FILES README.md docs/MODEL.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)

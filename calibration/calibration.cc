@@ -134,7 +134,7 @@ void AddNotes(const CalibrationProblem& problem, const Evaluator& evaluator, con
     const double v_max = *std::max_element(speeds.begin(), speeds.end());
     const double v_mean = 0.5 * (v_min + v_max);
     std::ostringstream note;
-    note << name << " enters the Hunt-Crossley law only as kappa * v_impact (MODEL §2): ";
+    note << name << " enters the Hunt-Crossley law only as kappa * v_impact (docs/MODEL.md §2): ";
     if (v_max < 1.05 * v_min) {
       note << "the drops' axial impact speed " << Num(v_mean, 3) << " m/s (sqrt(2 g c_a)) constrains kappa * v = "
            << Num(estimate.value * v_mean, 3) << " +- " << Num(estimate.standard_error * v_mean, 2)

@@ -13,7 +13,7 @@
 
 namespace tdb::calibration {
 
-// One recorded signal. Its name is the simulated channel it is compared with (core/simulation.cc, INTERFACE.md):
+// One recorded signal. Its name is the simulated channel it is compared with (core/simulation.cc; the README's "What a run writes"):
 // x, y, z [m], rotor_speed, ring_speed, whirl_speed [rad/s], radial_force, axial_force [N], orbit_radius [m],
 // T_inner_ring [K], ...
 struct MeasuredChannel {

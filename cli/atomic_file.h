@@ -1,4 +1,4 @@
-// Writing result files so that a killed run never leaves a half-written one (INTERFACE.md): the content goes
+// Writing result files so that a killed run never leaves a half-written one (the README's "What a run writes"): the content goes
 // to a temporary file in the same folder, which is then renamed over the target, which POSIX
 // makes atomic.
 #ifndef TDB_CLI_ATOMIC_FILE_H_

@@ -1,6 +1,6 @@
 // The studies built into the executable. The default study: studies/default_design.yaml (the design
 // optimization, the product's main job) as it was at build time, so that `tdb run` works without any file
-// (INTERFACE.md).
+// (the README's "Quick start").
 #ifndef TDB_CLI_EMBEDDED_STUDY_H_
 #define TDB_CLI_EMBEDDED_STUDY_H_
 

@@ -6,11 +6,11 @@
 namespace tdb {
 namespace {
 
-// Palmgren's load-independent (viscous) torque M0 [N*m] (MODEL §4), the catalogue formula
+// Palmgren's load-independent (viscous) torque M0 [N*m] (docs/MODEL.md §4), the catalogue formula
 // 1e-7 f0 (nu n)^(2/3) d_m^3 [N*mm] with nu in mm^2/s, n in r/min, d_m in mm, in SI: 36008 f0 r_m^3 (nu w)^(2/3).
-// Below nu w = 2e-4 m^2/s^2 (MODEL §4; the catalogue's nu n = 2000 is nu w = 2.09e-4) the torque is the
+// Below nu w = 2e-4 m^2/s^2 (docs/MODEL.md §4; the catalogue's nu n = 2000 is nu w = 2.09e-4) the torque is the
 // constant 128 f0 r_m^3. The two branches do not meet: 36008 (2e-4)^(2/3) = 123.1 against 128, a 4 % step at
-// the switch, kept because it is MODEL §4's (and, within 1 %, the catalogue's) formula. The step is in the
+// the switch, kept because it is docs/MODEL.md §4's (and, within 1 %, the catalogue's) formula. The step is in the
 // load-independent part only and the drag's sign is smoothed by the caller at zero speed, far below the
 // switch (nu w = 2e-4 is w = 10 rad/s at nu = 20 mm^2/s).
 double ViscousTorque(const DragParameters& drag, double r_m, double omega_abs) {
@@ -20,7 +20,7 @@ double ViscousTorque(const DragParameters& drag, double r_m, double omega_abs) {
   return 36008.0 * drag.f0 * r_m3 * std::cbrt(nu_omega * nu_omega);
 }
 
-// Palmgren's load-dependent torque M1 = f1 P1 d_m [N*m] for an angular-contact pair (MODEL §4).
+// Palmgren's load-dependent torque M1 = f1 P1 d_m [N*m] for an angular-contact pair (docs/MODEL.md §4).
 double LoadTorque(double pitch_diameter, double static_load_rating, const BearingLoad& load) {
   const double f_r = std::max(load.radial, 0.0);
   const double f_a = std::max(load.axial, 0.0);
@@ -39,7 +39,7 @@ double DragTorqueMagnitude(const DragParameters& drag, double pitch_diameter, do
   const double omega = std::abs(omega_abs);
   switch (drag.model) {
     case DragModel::kConstantFriction:
-      // M = mu_b P d_m / 2, P the radial plus the axial load (MODEL §4, paper Table 1)
+      // M = mu_b P d_m / 2, P the radial plus the axial load (docs/MODEL.md §4, paper Table 1)
       return drag.friction * (std::max(load.radial, 0.0) + std::max(load.axial, 0.0)) * 0.5 * pitch_diameter;
     case DragModel::kPalmgren:
       break;

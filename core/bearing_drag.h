@@ -1,4 +1,4 @@
-// Drag torque of the TDB ball bearing on its inner ring (MODEL §4): constant friction or Palmgren.
+// Drag torque of the TDB ball bearing on its inner ring (docs/MODEL.md §4): constant friction or Palmgren.
 #ifndef TDB_CORE_BEARING_DRAG_H_
 #define TDB_CORE_BEARING_DRAG_H_
 

@@ -30,7 +30,7 @@ double PowAbs(double x, double n) {
   return std::pow(x, n);
 }
 
-// The hysteresis laws share F = K d^n (1 + a d'); a [s/m] per law (MODEL §2, contact_laws.h).
+// The hysteresis laws share F = K d^n (1 + a d'); a [s/m] per law (docs/MODEL.md §2, contact_laws.h).
 double DampingSlope(const ContactLawCoefficients& c, double impact_speed) {
   const double v0 = std::max(impact_speed, kMinimumImpactSpeed);
   switch (c.law) {
@@ -104,7 +104,7 @@ double ContactClipSwitch(const ContactLawCoefficients& c, double delta, double d
 namespace {
 
 // g(x) = x - ln(1 + x) for x > -1, and h(y) = g(-y) = -y - ln(1 - y) for y < 1.
-// The Hunt-Crossley impact (MODEL §2): g(x_in) = h(x_out), x = 1.5 kappa v.
+// The Hunt-Crossley impact (docs/MODEL.md §2): g(x_in) = h(x_out), x = 1.5 kappa v.
 
 // Small x: solve R(e) = [h(e x) - g(x)] / x^2 = sum_{k>=2} (e^k - (-1)^k) x^(k-2) / k = 0 for e, where the
 // series is summed term by term so that no O(1) quantities cancel (e -> 1 as x -> 0).

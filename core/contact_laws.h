@@ -1,4 +1,4 @@
-// Normal contact laws (MODEL §2): Hunt-Crossley (the paper's), Lankarani-Nikravesh, Flores, linear.
+// Normal contact laws (docs/MODEL.md §2): Hunt-Crossley (the paper's), Lankarani-Nikravesh, Flores, linear.
 // Pure functions of penetration and its rate; the caller decides when a contact is active (root functions).
 #ifndef TDB_CORE_CONTACT_LAWS_H_
 #define TDB_CORE_CONTACT_LAWS_H_

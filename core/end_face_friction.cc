@@ -1,4 +1,4 @@
-// End-face friction (paper §2.2, MODEL §3): the friction of a uniform pressure P_a over the annulus R_1..R_2
+// End-face friction (paper §2.2, docs/MODEL.md §3): the friction of a uniform pressure P_a over the annulus R_1..R_2
 // under the planar rigid slip w(p) = U + dw z x p.
 //
 // How it is computed, and why. For dw != 0 the slip is a rotation about the instantaneous slip centre

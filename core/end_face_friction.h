@@ -1,5 +1,5 @@
 // Coulomb friction on the end-face annulus R_1..R_2 where the rotor shoulder rests on the inner ring
-// (paper §2.2, Figure 3; MODEL §3): uniform pressure P_a = F_a / (pi (R_2^2 - R_1^2)).
+// (paper §2.2, Figure 3; docs/MODEL.md §3): uniform pressure P_a = F_a / (pi (R_2^2 - R_1^2)).
 //
 // The relative velocity (rotor minus ring) of the point at radius r, angle phi from the ring centre is
 // w(r, phi) = U + dw * r * e_phi, with U the translational slip of the rotor material point above the ring

@@ -1,4 +1,4 @@
-// The summary of one drop (MODEL §8), with the metric names of INTERFACE.md.
+// The summary of one drop (docs/MODEL.md §8), with the metric names of summary.json (the README's "What a run writes").
 #ifndef TDB_CORE_METRICS_H_
 #define TDB_CORE_METRICS_H_
 
@@ -28,7 +28,7 @@ enum class WhirlState {
 const char* WhirlStateName(WhirlState state);  // "no_contact", "bouncing", "synchronous_whirl", ...
 std::optional<WhirlState> WhirlStateFromName(std::string_view name);  // the inverse of WhirlStateName
 
-// Work done by each dissipative mechanism since t = 0 [J] (MODEL §6).
+// Work done by each dissipative mechanism since t = 0 [J] (docs/MODEL.md §6).
 struct DissipatedEnergy {
   double contact_damping_radial = 0;
   double contact_damping_axial = 0;
@@ -80,7 +80,7 @@ struct DropMetrics {
   double ks_radial_force_N = 0;
   double ks_axial_force_N = 0;
   DissipatedEnergy dissipated_energy;          // [J] at the end of the run
-  // thermal (MODEL §5, §8), per node in ThermalNode order; NaN when the thermal model is off
+  // thermal (docs/MODEL.md §5, §8), per node in ThermalNode order; NaN when the thermal model is off
   std::array<double, 5> temperature_rise_K{kNotApplicable, kNotApplicable, kNotApplicable, kNotApplicable,
                                            kNotApplicable};  // [K] max over the run of T - T_ambient
   std::array<double, 5> max_temperature_K{kNotApplicable, kNotApplicable, kNotApplicable, kNotApplicable,
@@ -105,7 +105,7 @@ inline constexpr double kKsSharpness = 100.0;
 // rho = kKsSharpness / mean(v), evaluated shifted by the maximum (no overflow); 0 for an all-zero history.
 double KsAggregate(const std::vector<double>& values);
 
-// Classification of the settled orbit (MODEL §8) from the settle-window whirl ratio, directivity and contact
+// Classification of the settled orbit (docs/MODEL.md §8) from the settle-window whirl ratio, directivity and contact
 // fraction. Exposed for unit tests on synthetic orbits.
 WhirlState ClassifyWhirl(double radial_contact_fraction, double whirl_ratio, double directivity_index);
 

@@ -1,7 +1,7 @@
 // The model parameters of a rotor drop onto the upper touchdown bearing (TDB), in SI units.
 //
-// Every default is the paper's value (Tables 1 and 2 of ../shared/seed/touchdown-mechanism-paper.md) or the
-// physics brief's (MODEL.md §9), with the reason beside it. Fields carry `// [unit] domain` comments. Values
+// Every default is the paper's value (Tables 1 and 2 of the paper the README names) or the
+// physics brief's (docs/MODEL.md §9), with the reason beside it. Fields carry `// [unit] domain` comments. Values
 // that are derived from others by default (ring inertia, static load rating, Hertz constant, heat split) are
 // std::optional: empty means "derive it", and ResolveDerivedDefaults() fills them in with the stated formula.
 #ifndef TDB_CORE_PARAMETERS_H_
@@ -22,14 +22,14 @@ struct RotorParameters {
   double drop_speed = 3000.0 * kRpm;    // [rad/s] >= 0; spin when the magnetic bearings let go (paper §3 case 1)
 };
 
-// Ball set between inner and outer ring, linearized (MODEL §4); the ball complement is not in the paper.
+// Ball set between inner and outer ring, linearized (docs/MODEL.md §4); the ball complement is not in the paper.
 struct BallSetParameters {
-  double radial_stiffness = 2e9;        // [N/m] > 0; MODEL §9, linearized ball set
-  double radial_damping = 1e3;          // [N*s/m] >= 0; MODEL §9
-  double axial_stiffness = 1e9;         // [N/m] > 0; MODEL §9
-  double axial_damping = 1e3;           // [N*s/m] >= 0; MODEL §9
-  int count = 45;                       // [-] >= 3; estimate: 71938AC (190x260x33) carries ~40-50 balls (MODEL §4)
-  double diameter = 12e-3;              // [m] > 0; estimate: 11-13 mm balls for this section (MODEL §4)
+  double radial_stiffness = 2e9;        // [N/m] > 0; docs/MODEL.md §9, linearized ball set
+  double radial_damping = 1e3;          // [N*s/m] >= 0; docs/MODEL.md §9
+  double axial_stiffness = 1e9;         // [N/m] > 0; docs/MODEL.md §9
+  double axial_damping = 1e3;           // [N*s/m] >= 0; docs/MODEL.md §9
+  int count = 45;                       // [-] >= 3; estimate: 71938AC (190x260x33) carries ~40-50 balls (docs/MODEL.md §4)
+  double diameter = 12e-3;              // [m] > 0; estimate: 11-13 mm balls for this section (docs/MODEL.md §4)
   double contact_angle = 25.0 * kPi / 180.0;  // [rad] (0, pi/2); "AC" suffix = 25 deg (paper §2.1)
   // [N] > 0; basic static load rating C0 of one bearing; default: ISO 76 estimate from the complement.
   std::optional<double> static_load_rating;
@@ -40,20 +40,20 @@ struct BallSetParameters {
 
 // Outer ring to housing (the paper's Figure 2: K_r, C_r, K_a, C_a).
 struct SupportParameters {
-  double radial_stiffness = 8.335e8;    // [N/m] > 0; MODEL §9: series K_eff = 5.26e8 N/m puts sqrt(K_eff/m_r) at 4000 r/min
-  double radial_damping = 5e3;          // [N*s/m] >= 0; MODEL §9
-  double axial_stiffness = 1e9;         // [N/m] > 0; MODEL §9
-  double axial_damping = 3e5;           // [N*s/m] >= 0; MODEL §9: axial bounce dies out after several impacts
+  double radial_stiffness = 8.335e8;    // [N/m] > 0; docs/MODEL.md §9: series K_eff = 5.26e8 N/m puts sqrt(K_eff/m_r) at 4000 r/min
+  double radial_damping = 5e3;          // [N*s/m] >= 0; docs/MODEL.md §9
+  double axial_stiffness = 1e9;         // [N/m] > 0; docs/MODEL.md §9
+  double axial_damping = 3e5;           // [N*s/m] >= 0; docs/MODEL.md §9: axial bounce dies out after several impacts
 };
 
 enum class DragModel { kPalmgren, kConstantFriction };
 
-// Bearing drag torque on the inner ring (MODEL §4).
+// Bearing drag torque on the inner ring (docs/MODEL.md §4).
 struct DragParameters {
   DragModel model = DragModel::kPalmgren;
   double friction = 0.0018;             // [-] >= 0; internal COF for constant_friction, paper Table 1
   double f0 = 2.0;                      // [-] >= 0; Palmgren lubrication factor: 2 grease single row, 3.3 oil bath
-  double viscosity = 20e-6;             // [m^2/s] >= 0; lubricant kinematic viscosity, MODEL §9 (grease-like)
+  double viscosity = 20e-6;             // [m^2/s] >= 0; lubricant kinematic viscosity, docs/MODEL.md §9 (grease-like)
   double regularization_speed = 1.0;    // [rad/s] > 0; width of the smooth sign of the drag torque at zero speed
 };
 
@@ -61,8 +61,8 @@ struct TdbParameters {
   double bore_diameter = 190e-3;        // [m] > 0; inner-ring bore, paper Table 1
   double outer_diameter = 260e-3;       // [m] > bore; paper Table 1
   double width = 33e-3;                 // [m] > 0; paper Table 1
-  double pitch_diameter = 225e-3;       // [m] in (bore, outer); 71938 pitch diameter, MODEL §9
-  double end_face_outer_diameter = 210e-3;  // [m] > bore; end-face annulus R_1..R_2 = 95..105 mm, MODEL §9
+  double pitch_diameter = 225e-3;       // [m] in (bore, outer); 71938 pitch diameter, docs/MODEL.md §9
+  double end_face_outer_diameter = 210e-3;  // [m] > bore; end-face annulus R_1..R_2 = 95..105 mm, docs/MODEL.md §9
   double radial_clearance = 0.3e-3;     // [m] > 0; h_b,r, paper Table 1
   double axial_clearance = 0.3e-3;      // [m] > 0; h_b,a, paper Table 1
   double inner_ring_mass = 1.19;        // [kg] > 0; paper Table 1
@@ -88,11 +88,11 @@ struct ContactSurfaceParameters {
 struct ContactParameters {
   ContactLaw law = ContactLaw::kHuntCrossley;
   double friction = 0.15;               // [-] >= 0; mu rotor/inner ring, paper Table 1
-  double kappa = 0.1;                   // [s/m] >= 0; middle of the paper's 0.08-0.2 (MODEL §9)
+  double kappa = 0.1;                   // [s/m] >= 0; middle of the paper's 0.08-0.2 (docs/MODEL.md §9)
   double restitution = 0.9;             // [-] (0, 1]; e for lankarani_nikravesh and flores
-  ContactSurfaceParameters radial{5e9, 1.0, std::nullopt, 0.0};     // MODEL §9: conformal line contact
-  ContactSurfaceParameters axial{2.5e12, 1.5, std::nullopt, 0.0};   // MODEL §9: ~5 um approach under m_r g
-  SlipVelocityModel slip_velocity = SlipVelocityModel::kContactPoint;  // MODEL §3
+  ContactSurfaceParameters radial{5e9, 1.0, std::nullopt, 0.0};     // docs/MODEL.md §9: conformal line contact
+  ContactSurfaceParameters axial{2.5e12, 1.5, std::nullopt, 0.0};   // docs/MODEL.md §9: ~5 um approach under m_r g
+  SlipVelocityModel slip_velocity = SlipVelocityModel::kContactPoint;  // docs/MODEL.md §3
   bool end_face_in_plane_friction = true;  // in-plane part of the end-face friction (paper §2.2 integrals)
   double regularization_velocity = 1e-3;   // [m/s] > 0; half-width of the C1 cubic smooth sign of Coulomb friction
 };
@@ -110,9 +110,9 @@ struct MaterialParameters {
 struct MaterialsParameters {
   // carbon steel rotor: paper Table 2; density and expansion: handbook values for plain carbon steel
   MaterialParameters rotor{210e9, 0.31, 50.0, 480.0, 7850.0, 11.7e-6};
-  // GCr15 (SAE 52100) rings: paper Table 2; 7830 kg/m^3 and 11.5e-6 /K (MODEL §5, handbook)
+  // GCr15 (SAE 52100) rings: paper Table 2; 7830 kg/m^3 and 11.5e-6 /K (docs/MODEL.md §5, handbook)
   MaterialParameters ring{219e9, 0.30, 40.0, 450.0, 7830.0, 11.5e-6};
-  // Si3N4 balls: paper Table 2; 3200 kg/m^3 and 3.2e-6 /K (MODEL §5, handbook)
+  // Si3N4 balls: paper Table 2; 3200 kg/m^3 and 3.2e-6 /K (docs/MODEL.md §5, handbook)
   MaterialParameters ball{310e9, 0.269, 3.5, 800.0, 3200.0, 3.2e-6};
   // [Pa] > 0; allowable contact stress for the verdict; ISO 76 reference for hardened bearing steel in line
   // contact. Lower it for a soft (unhardened) journal.
@@ -133,7 +133,7 @@ struct ThermalResistanceOverrides {
 };
 
 struct ThermalParameters {
-  bool enabled = true;                  // thermal network on/off (MODEL §5)
+  bool enabled = true;                  // thermal network on/off (docs/MODEL.md §5)
   double ambient_temperature = 293.15;  // [K] > 0; 20 degC
   bool expansion_load = true;           // feed the thermally induced load F_th into the drag (paper §2.3)
   // [-] [0, 1]; share of the rubbing heat that goes into the inner ring; default: by thermal effusivity.

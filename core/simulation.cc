@@ -1,6 +1,6 @@
 // The one file that talks to SUNDIALS: CVODES (BDF, Newton, dense linear solver) over TouchdownModel, with
-// root functions at contact onset, separation and clip (MODEL §7), re-initialization at each event, the
-// dissipated work as CVODES quadratures (MODEL §6), and output on a fixed grid by dense output (CVodeGetDky).
+// root functions at contact onset, separation and clip (docs/MODEL.md §7), re-initialization at each event, the
+// dissipated work as CVODES quadratures (docs/MODEL.md §6), and output on a fixed grid by dense output (CVodeGetDky).
 #include "core/simulation.h"
 
 #include <algorithm>
@@ -28,7 +28,7 @@ namespace {
 // v' = a(q, v), eliminating dq leaves the 11 x 11 system (I - gamma B - gamma^2 A P) dv = r_v + gamma A r_q,
 // dq = r_q + gamma P dv, with A = da/dq, B = da/dv. The temperatures form their own 5 x 5 block (the Jacobian
 // leaves out the weak couplings between heat and mechanics, see TouchdownModel::Jacobian). Two small LUs
-// instead of the dense 26 x 26 (MODEL §7: the dense linear algebra was three quarters of the time).
+// instead of the dense 26 x 26 (docs/MODEL.md §7: the dense linear algebra was three quarters of the time).
 constexpr int kPositions = kVx;                        // q = y[0 .. 9]
 constexpr int kRates = kFirstTemperature - kPositions;  // v = y[10 .. 20]
 using RateMatrix = Eigen::Matrix<double, kRates, kRates>;
@@ -195,7 +195,7 @@ class CvodesSession {
   N_Vector y_ = nullptr, q_ = nullptr, atol_ = nullptr, scratch_ = nullptr, scratch_q_ = nullptr;
 };
 
-// The output channels of a drop, in the order of timeseries.csv (INTERFACE.md: the first nine are required).
+// The output channels of a drop, in the order of timeseries.csv (the README's "What a run writes": the first nine are always there).
 enum ChannelIndex : int {
   kChT, kChX, kChY, kChZ, kChRotorSpeed, kChRingSpeed, kChWhirlSpeed, kChRadialForce, kChAxialForce,
   kChRingX, kChRingY, kChRingZ, kChOuterX, kChOuterY, kChOuterZ, kChOrbitRadius, kChRadialPenetration,
@@ -233,7 +233,7 @@ TimeSeries MakeChannels(bool thermal) {
   };
   TimeSeries series;
   for (const auto& name : kNames) series.channels.push_back(Channel{name[0], name[1], {}});
-  // with the heat network: T_<node> [K] (INTERFACE.md) and the thermally induced load
+  // with the heat network: T_<node> [K] and the thermally induced load
   if (thermal) {
     for (int node = 0; node < kThermalNodes; ++node)
       series.channels.push_back(Channel{std::string("T_") + ThermalNodeName(node), "K", {}});
@@ -302,7 +302,7 @@ struct PeakTracker {
   }
 };
 
-// Thermal metrics from the recorded temperatures (MODEL §5, §8). Thermal runaway is reported when a node
+// Thermal metrics from the recorded temperatures (docs/MODEL.md §5, §8). Thermal runaway is reported when a node
 // reaches thermal.runaway_temperature, or when the feedback through F_th shows in the settle window: the
 // inner ring heats at least 50 % faster over its second half than over its first while F_th carries at least
 // 10 % of the bearing load (the drag then grows with the heat it makes).
@@ -445,7 +445,7 @@ SimulationResult Simulate(const ModelParameters& unresolved, const SimulationOpt
   s.solver_ = MakeNewtonSolver(&data.newton, s.context_);
   check(CVodeSetLinearSolver(s.memory_, s.solver_, s.matrix_), "CVodeSetLinearSolver");
   check(CVodeSetLinSysFn(s.memory_, NewtonLinearSystem), "CVodeSetLinSysFn");
-  // MODEL §7: BDF order <= 2 (the rings' lightly damped 7-12 kHz modes make higher orders unstable) and a
+  // docs/MODEL.md §7: BDF order <= 2 (the rings' lightly damped 7-12 kHz modes make higher orders unstable) and a
   // fresh Jacobian every few steps (the stiff friction direction turns with the whirl)
   check(CVodeSetMaxOrd(s.memory_, 2), "CVodeSetMaxOrd");
   check(CVodeSetJacEvalFrequency(s.memory_, 3), "CVodeSetJacEvalFrequency");
@@ -543,7 +543,7 @@ SimulationResult Simulate(const ModelParameters& unresolved, const SimulationOpt
   result.end_time = recorder.series().size() ? recorder.series().channels[kChT].values.back() : 0.0;
   result.series = std::move(recorder.series());
 
-  // metrics (MODEL §8)
+  // metrics (docs/MODEL.md §8)
   metrics.peak_axial_force_N = peaks.axial;
   metrics.peak_axial_force_time_s = peaks.axial_time;
   metrics.peak_radial_force_N = peaks.radial;

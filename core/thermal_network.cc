@@ -11,7 +11,7 @@ double Conductance(const std::optional<double>& fixed_resistance, double formula
   return fixed_resistance ? 1.0 / *fixed_resistance : formula_conductance;
 }
 
-// Heat transfer coefficient of a cylinder rotating in air, h = 3.75 w^0.7 r^0.4 [W/(m^2 K)] (MODEL §5).
+// Heat transfer coefficient of a cylinder rotating in air, h = 3.75 w^0.7 r^0.4 [W/(m^2 K)] (docs/MODEL.md §5).
 double RotatingCylinderCoefficient(double speed, double radius) {
   return 3.75 * std::pow(std::abs(speed), 0.7) * std::pow(radius, 0.4);
 }

@@ -1,4 +1,4 @@
-// The lumped heat network of the paper's §2.3 and Figure 4 (MODEL §5): rotor (journal region), inner ring,
+// The lumped heat network of the paper's §2.3 and Figure 4 (docs/MODEL.md §5): rotor (journal region), inner ring,
 // balls, outer ring, housing; ambient fixed. m c_p dT/dt = Q_in - sum (T - T_j) / R_j.
 //
 // Every heat source is a dissipation rate of the mechanics (TouchdownModel's ForceEvaluation), so the heat put
@@ -35,7 +35,7 @@ struct HeatSources {
 };
 
 // The resolved conduction and convection paths [K/W]; a convection path whose value is not fixed by the study
-// is recomputed from the speed of its surface (rotating cylinder in air, MODEL §5).
+// is recomputed from the speed of its surface (rotating cylinder in air, docs/MODEL.md §5).
 struct ThermalPaths {
   double rotor_ring = 0;       // rotor journal to inner ring through the contact (conductance x contact area)
   double ring_balls = 0;       // inner ring to balls: constriction of the Z ball contacts

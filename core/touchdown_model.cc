@@ -79,7 +79,7 @@ void TouchdownModel::Derivatives(const double* y, const ContactModes& modes, dou
   // forces and moment on the inner ring from both contacts
   double ring_fx = 0, ring_fy = 0, ring_fz = 0, ring_moment = 0;
 
-  // radial contact (MODEL §2) with Coulomb friction at the contact point (MODEL §3)
+  // radial contact (docs/MODEL.md §2) with Coulomb friction at the contact point (docs/MODEL.md §3)
   f.radial_penetration = rho - t.radial_clearance;
   if (modes.radial && rho > 0) {
     const double nx = rho_x / rho, ny = rho_y / rho;
@@ -107,7 +107,7 @@ void TouchdownModel::Derivatives(const double* y, const ContactModes& modes, dou
 
     fx += -f.radial_force * nx + f.friction_force * tx;
     fy += -f.radial_force * ny + f.friction_force * ty;
-    // MODEL §3: the friction moment R_r F_t about the journal centre, missing from the paper's printed equation
+    // docs/MODEL.md §3: the friction moment R_r F_t about the journal centre, missing from the paper's printed equation
     rotor_moment += journal_radius_ * f.friction_force;
     ring_fx -= -f.radial_force * nx + f.friction_force * tx;
     ring_fy -= -f.radial_force * ny + f.friction_force * ty;
@@ -157,7 +157,7 @@ void TouchdownModel::Derivatives(const double* y, const ContactModes& modes, dou
   f.dissipation[kSupportDamping] = s.radial_damping * (y[kVxo] * y[kVxo] + y[kVyo] * y[kVyo]) +
                                    s.axial_damping * y[kVzo] * y[kVzo];
 
-  // bearing drag on the inner ring (MODEL §4) from the spring loads through the ball set, with the thermally
+  // bearing drag on the inner ring (docs/MODEL.md §4) from the spring loads through the ball set, with the thermally
   // induced load F_th as an extra axial preload of the pair (paper §2.3)
   const bool thermal_on = p_.thermal.enabled;
   BearingLoad load;
@@ -181,7 +181,7 @@ void TouchdownModel::Derivatives(const double* y, const ContactModes& modes, dou
   //   x_dd = F_x/m + e cos(theta) theta_d^2 + e sin(theta) theta_dd
   //   y_dd = F_y/m + e sin(theta) theta_d^2 - e cos(theta) theta_dd
   // which is the paper's Lagrange system m[x_dd - e sin theta_dd - e cos theta_d^2] = F_x, ..., solved for
-  // the accelerations; the paper's printed spin equation lacks R_r F_t (MODEL §3), included in M here.
+  // the accelerations; the paper's printed spin equation lacks R_r F_t (docs/MODEL.md §3), included in M here.
   const double e = r.eccentricity;
   const double cos_t = std::cos(y[kThetaR]), sin_t = std::sin(y[kThetaR]);
   const double theta_dd = (rotor_moment - e * (cos_t * fy - sin_t * fx)) / r.polar_inertia;
@@ -214,7 +214,7 @@ void TouchdownModel::Derivatives(const double* y, const ContactModes& modes, dou
   ydot[kVyo] = (support_fy - ball_fy) / mo;
   ydot[kVzo] = (support_fz - ball_fz) / mo - g;
 
-  // heat network fed by the dissipation (MODEL §5)
+  // heat network fed by the dissipation (docs/MODEL.md §5)
   if (thermal_on) {
     HeatSources heat;
     heat.rubbing = f.dissipation[kFrictionRadial] + f.dissipation[kFrictionEndFace] +

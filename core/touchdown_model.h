@@ -1,7 +1,7 @@
 // The rotor-TDB mechanics of the paper's §2.2 (Figure 2) as an ODE right-hand side: an immutable model built
 // once from resolved parameters, evaluated on plain arrays so that tests can call it without SUNDIALS.
 //
-// Bodies (MODEL §1), housing-fixed frame, z up:
+// Bodies (docs/MODEL.md §1), housing-fixed frame, z up:
 //   rotor      journal centre x, y; axial z; spin angle theta_r (mass centre = journal + e (cos, sin) theta_r)
 //   inner ring x_i, y_i, z_i; spin rate omega_b (its angle enters no force, so it is not a state)
 //   outer ring x_o, y_o, z_o (no spin)
@@ -28,7 +28,7 @@ enum StateIndex : int {
   kVx, kVy, kVz, kOmegaR,       // rotor rates [m/s], spin [rad/s]
   kVxi, kVyi, kVzi, kOmegaB,    // inner ring rates [m/s], spin [rad/s]
   kVxo, kVyo, kVzo,             // outer ring rates [m/s]
-  // temperature rise above ambient of the heat network's nodes [K] (MODEL §5): the rise, not the absolute
+  // temperature rise above ambient of the heat network's nodes [K] (docs/MODEL.md §5): the rise, not the absolute
   // temperature, so that relative tolerances act on what the drop changes
   kTRotor, kTInnerRing, kTBalls, kTOuterRing, kTHousing,
   kStateSize
@@ -42,7 +42,7 @@ enum DissipationIndex : int {
   kBallDamping, kSupportDamping, kDissipationSize
 };
 
-// Discrete contact modes, switched only at roots of the integrator (MODEL §7): inside a mode the right-hand
+// Discrete contact modes, switched only at roots of the integrator (docs/MODEL.md §7): inside a mode the right-hand
 // side is smooth, so BDF steps never straddle a contact onset or separation.
 struct ContactModes {
   bool radial = false;
@@ -83,7 +83,7 @@ class TouchdownModel {
 
   const ModelParameters& parameters() const { return p_; }
 
-  // Initial state (MODEL §1): journal at rest on the axis with both gaps open, spin = drop speed, rings at
+  // Initial state (docs/MODEL.md §1): journal at rest on the axis with both gaps open, spin = drop speed, rings at
   // rest and centred at their static rest positions under their own weight.
   State InitialState() const;
 
@@ -104,7 +104,7 @@ class TouchdownModel {
   // g[kRootSize] for the integrator's root finding.
   void RootFunctions(const double* y, const ContactModes& modes, double* g) const;
 
-  // Kinetic + potential + elastic energy [J] (MODEL §6).
+  // Kinetic + potential + elastic energy [J] (docs/MODEL.md §6).
   double MechanicalEnergy(const double* y, const ContactModes& modes) const;
 
   // Contact modes consistent with the state (used at t = 0).

@@ -1,4 +1,4 @@
-// The full spectrum of the orbit of the journal centre over the settle window (MODEL §8): the complex FFT of
+// The full spectrum of the orbit of the journal centre over the settle window (docs/MODEL.md §8): the complex FFT of
 // x + i y, positive frequencies forward whirl (with the spin), negative backward. One drop's column of the
 // paper's waterfall (Figure 7).
 #ifndef TDB_CORE_WHIRL_SPECTRUM_H_

@@ -1,6 +1,6 @@
 // Ipopt through a TNLP: gradients by central finite differences through the cache (eval_grad_f and eval_jac_g
 // at the same x share one stencil, eval_f and eval_g share one evaluation), a limited-memory Hessian, and one
-// solve at a time in the process (Ipopt's sequential MUMPS keeps global state: DEPENDENCIES.md).
+// solve at a time in the process (Ipopt's sequential MUMPS keeps global state).
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 

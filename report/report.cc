@@ -81,7 +81,7 @@ fs::path PrintReportPdf(const fs::path& html) {
   const fs::path partial = fs::path(pdf).concat(".partial");
   char profile[] = "/tmp/tdb-chromium-XXXXXX";
   if (!mkdtemp(profile)) throw PdfError("cannot create a temporary Chromium profile folder");
-  // the flags of DEPENDENCIES.md: no sandbox (root), no GPU, no network of its own; --no-pdf-header-footer
+  // the flags a headless Chromium needs here: no sandbox (root), no GPU, no network of its own; --no-pdf-header-footer
   // keeps the file path and date out of the page margins (the report has its own provenance)
   const std::string command = fmt::format(
       "timeout 180 chromium --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "

@@ -3,5 +3,5 @@
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bash "$here/scripts/setup.sh"
-TDB_REGENERATE_GOLDEN=1 "$here/build/tests/test_paper_regression" >/dev/null
+TDB_REGENERATE_GOLDEN=1 "$here/build/tests/paper_regression_test" >/dev/null
 git -C "$here" diff --stat -- tests/regression/golden

@@ -19,7 +19,7 @@ while [ $# -gt 0 ]; do
   shift
 done
 
-# the packages the build and the tests need (see DEPENDENCIES in the README)
+# the packages the build and the tests need (the README's "Dependencies")
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev libsundials-dev libnlopt-cxx-dev coinor-libipopt-dev libceres-dev libyaml-cpp-dev

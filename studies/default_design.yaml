@@ -11,7 +11,7 @@
 # improved. A rerun with the same -o replays evaluations.csv instead of simulating again.
 #
 # Where the numbers come from:
-#   the base design (every model section): the paper's Tables 1-2 and MODEL.md §9, as paper_3000rpm.yaml
+#   the base design (every model section): the paper's Tables 1-2 and docs/MODEL.md §9, as paper_3000rpm.yaml
 #   scenarios: the paper's two drop cases (§3, cases 1 and 2), 1 s each (its Figure 6)
 #   design bounds, each a limit of the machine rather than a search window (reviewed; the optimum sits on all
 #   four, and each is where a designer would stop):
@@ -19,10 +19,10 @@
 #       operation (AMB control tolerance, runout, the journal's thermal growth); 0.15 mm is about 0.8 per mille
 #       of the 190 mm journal, the tight end of practice (the paper has 0.3 mm, Table 1); <= 0.5 mm keeps the
 #       TDB inside the usual half of an AMB air gap
-#     support stiffness 1e8..8e9 N/m (log): a decade each side of MODEL.md §9's 8.335e8 N/m; 1e8 N/m is a soft
+#     support stiffness 1e8..8e9 N/m (log): a decade each side of docs/MODEL.md §9's 8.335e8 N/m; 1e8 N/m is a soft
 #       damped mount (elastomer or tolerance ring); softer ones sag and let the rotor's excursion (clearance
 #       + support deflection: 0.37 mm at the optimum) approach the AMB air gap
-#     support damping 1e3..5e4 N*s/m (log): around MODEL.md §9's 5e3; 5e4 N*s/m is about what an elastomer or
+#     support damping 1e3..5e4 N*s/m (log): around docs/MODEL.md §9's 5e3; 5e4 N*s/m is about what an elastomer or
 #       squeeze-film mount of this size gives
 #     friction 0.05..0.3: 0.05 is a solid-lubricated (MoS2/PTFE-coated) sleeve, the lowest that lasts; 0.3 dry
 #       steel on steel (the paper's 0.15, Table 1)
@@ -52,13 +52,13 @@ tdb:
   bore_diameter: 190 mm            # Table 1, inner ring
   outer_diameter: 260 mm           # Table 1, outer ring
   width: 33 mm                     # Table 1
-  pitch_diameter: 225 mm           # MODEL.md §9: 71938 pitch diameter d_m
-  end_face_outer_diameter: 210 mm  # MODEL.md §9: end-face annulus R_1..R_2 = 95..105 mm
+  pitch_diameter: 225 mm           # docs/MODEL.md §9: 71938 pitch diameter d_m
+  end_face_outer_diameter: 210 mm  # docs/MODEL.md §9: end-face annulus R_1..R_2 = 95..105 mm
   radial_clearance: 0.3 mm         # Table 1, h_b,r
   axial_clearance: 0.3 mm          # Table 1, h_b,a
   inner_ring_mass: 1.19 kg         # Table 1
   outer_ring_mass: 1.52 kg         # Table 1
-  balls:                           # MODEL.md §9: linearized ball set; complement: MODEL.md §4 estimates
+  balls:                           # docs/MODEL.md §9: linearized ball set; complement: docs/MODEL.md §4 estimates
     radial_stiffness: 2e9 N/m
     radial_damping: 1e3 N*s/m
     axial_stiffness: 1e9 N/m
@@ -66,26 +66,26 @@ tdb:
     count: 45
     diameter: 12 mm
     contact_angle: 25 deg
-  support:                         # MODEL.md §9: outer ring to housing
+  support:                         # docs/MODEL.md §9: outer ring to housing
     radial_stiffness: 8.335e8 N/m  # series K_eff = 5.26e8 N/m puts sqrt(K_eff/m_r) at 4000 r/min
     radial_damping: 5e3 N*s/m
     axial_stiffness: 1e9 N/m
     axial_damping: 3e5 N*s/m       # the axial bounce dies out after several impacts, as in the paper
   drag:
-    model: palmgren                # MODEL.md §4
+    model: palmgren                # docs/MODEL.md §4
     friction: 0.0018               # Table 1, bearing internal COF (used by constant_friction)
-    f0: 2                          # MODEL.md §9: grease, single row
-    viscosity: 20 mm^2/s           # MODEL.md §9: grease-like
+    f0: 2                          # docs/MODEL.md §9: grease, single row
+    viscosity: 20 mm^2/s           # docs/MODEL.md §9: grease-like
 
 contact:
   law: hunt_crossley               # the paper's contact law
   friction: 0.15                   # Table 1, COF between rotor and inner ring
-  kappa: 0.1 s/m                   # MODEL.md §9: middle of the paper's 0.08-0.2
-  slip_velocity: contact_point     # MODEL.md §3 (paper_literal reproduces the paper's printed formula)
-  radial:                          # MODEL.md §9: conformal line contact, nearly linear
+  kappa: 0.1 s/m                   # docs/MODEL.md §9: middle of the paper's 0.08-0.2
+  slip_velocity: contact_point     # docs/MODEL.md §3 (paper_literal reproduces the paper's printed formula)
+  radial:                          # docs/MODEL.md §9: conformal line contact, nearly linear
     stiffness: 5e9 N/m
     exponent: 1.0
-  axial:                           # MODEL.md §9: ~5 um static approach under m_r g
+  axial:                           # docs/MODEL.md §9: ~5 um static approach under m_r g
     stiffness: 2.5e12 N/m^1.5
     exponent: 1.5
 
@@ -97,14 +97,14 @@ materials:
     specific_heat: 480 J/(kg*K)
     density: 7850 kg/m^3
     thermal_expansion: 11.7e-6 1/K
-  ring:                            # GCr15 (SAE 52100): Table 2; density, expansion: MODEL.md §5
+  ring:                            # GCr15 (SAE 52100): Table 2; density, expansion: docs/MODEL.md §5
     elastic_modulus: 219 GPa
     poisson_ratio: 0.3
     thermal_conductivity: 40 W/(m*K)
     specific_heat: 450 J/(kg*K)
     density: 7830 kg/m^3
     thermal_expansion: 11.5e-6 1/K
-  ball:                            # Si3N4: Table 2; density, expansion: MODEL.md §5
+  ball:                            # Si3N4: Table 2; density, expansion: docs/MODEL.md §5
     elastic_modulus: 310 GPa
     poisson_ratio: 0.269
     thermal_conductivity: 3.5 W/(m*K)
@@ -112,7 +112,7 @@ materials:
     density: 3200 kg/m^3
     thermal_expansion: 3.2e-6 1/K
 
-thermal:                           # MODEL.md §5: the paper's lumped heat network (§2.3, Figure 4)
+thermal:                           # docs/MODEL.md §5: the paper's lumped heat network (§2.3, Figure 4)
   enabled: true                    # the paper's Figure 6(f): temperatures of the parts
   ambient_temperature: 20 degC
 

@@ -30,13 +30,13 @@ tdb:
   bore_diameter: 190 mm            # Table 1, inner ring
   outer_diameter: 260 mm           # Table 1, outer ring
   width: 33 mm                     # Table 1
-  pitch_diameter: 225 mm           # MODEL.md §9: 71938 pitch diameter d_m
-  end_face_outer_diameter: 210 mm  # MODEL.md §9: end-face annulus R_1..R_2 = 95..105 mm
+  pitch_diameter: 225 mm           # docs/MODEL.md §9: 71938 pitch diameter d_m
+  end_face_outer_diameter: 210 mm  # docs/MODEL.md §9: end-face annulus R_1..R_2 = 95..105 mm
   radial_clearance: 0.3 mm         # Table 1, h_b,r
   axial_clearance: 0.3 mm          # Table 1, h_b,a
   inner_ring_mass: 1.19 kg         # Table 1
   outer_ring_mass: 1.52 kg         # Table 1
-  balls:                           # MODEL.md §9: linearized ball set; complement: MODEL.md §4 estimates
+  balls:                           # docs/MODEL.md §9: linearized ball set; complement: docs/MODEL.md §4 estimates
     radial_stiffness: 2e9 N/m
     radial_damping: 1e3 N*s/m
     axial_stiffness: 1e9 N/m
@@ -44,26 +44,26 @@ tdb:
     count: 45
     diameter: 12 mm
     contact_angle: 25 deg
-  support:                         # MODEL.md §9: outer ring to housing
+  support:                         # docs/MODEL.md §9: outer ring to housing
     radial_stiffness: 8.335e8 N/m  # series K_eff = 5.26e8 N/m puts sqrt(K_eff/m_r) at 4000 r/min
     radial_damping: 5e3 N*s/m
     axial_stiffness: 3e9 N/m       # starting value of the fit (truth 1e9 N/m)
     axial_damping: 1e5 N*s/m       # starting value of the fit (truth 3e5 N*s/m)
   drag:
-    model: palmgren                # MODEL.md §4
+    model: palmgren                # docs/MODEL.md §4
     friction: 0.0018               # Table 1, bearing internal COF (used by constant_friction)
-    f0: 2                          # MODEL.md §9: grease, single row
-    viscosity: 20 mm^2/s           # MODEL.md §9: grease-like
+    f0: 2                          # docs/MODEL.md §9: grease, single row
+    viscosity: 20 mm^2/s           # docs/MODEL.md §9: grease-like
 
 contact:
   law: hunt_crossley               # the paper's contact law
   friction: 0.15                   # Table 1, COF between rotor and inner ring
   kappa: 0.3 s/m                   # starting value of the fit (truth 0.1 s/m)
-  slip_velocity: contact_point     # MODEL.md §3 (paper_literal reproduces the paper's printed formula)
-  radial:                          # MODEL.md §9: conformal line contact, nearly linear
+  slip_velocity: contact_point     # docs/MODEL.md §3 (paper_literal reproduces the paper's printed formula)
+  radial:                          # docs/MODEL.md §9: conformal line contact, nearly linear
     stiffness: 5e9 N/m
     exponent: 1.0
-  axial:                           # MODEL.md §9: ~5 um static approach under m_r g
+  axial:                           # docs/MODEL.md §9: ~5 um static approach under m_r g
     stiffness: 2.5e12 N/m^1.5
     exponent: 1.5
 
@@ -75,14 +75,14 @@ materials:
     specific_heat: 480 J/(kg*K)
     density: 7850 kg/m^3
     thermal_expansion: 11.7e-6 1/K
-  ring:                            # GCr15 (SAE 52100): Table 2; density, expansion: MODEL.md §5
+  ring:                            # GCr15 (SAE 52100): Table 2; density, expansion: docs/MODEL.md §5
     elastic_modulus: 219 GPa
     poisson_ratio: 0.3
     thermal_conductivity: 40 W/(m*K)
     specific_heat: 450 J/(kg*K)
     density: 7830 kg/m^3
     thermal_expansion: 11.5e-6 1/K
-  ball:                            # Si3N4: Table 2; density, expansion: MODEL.md §5
+  ball:                            # Si3N4: Table 2; density, expansion: docs/MODEL.md §5
     elastic_modulus: 310 GPa
     poisson_ratio: 0.269
     thermal_conductivity: 3.5 W/(m*K)
@@ -90,7 +90,7 @@ materials:
     density: 3200 kg/m^3
     thermal_expansion: 3.2e-6 1/K
 
-thermal:                           # MODEL.md §5: the paper's lumped heat network (§2.3, Figure 4)
+thermal:                           # docs/MODEL.md §5: the paper's lumped heat network (§2.3, Figure 4)
   enabled: true                    # the paper's Figure 5(f): temperatures of the parts
   ambient_temperature: 20 degC
 

@@ -129,8 +129,8 @@ void AddMaterialKeys(std::vector<KeySpec>* keys) {
   };
   const Material materials[] = {
       {"rotor", &MaterialsParameters::rotor, "rotor (carbon steel)", "handbook value for plain carbon steel"},
-      {"ring", &MaterialsParameters::ring, "rings (GCr15, SAE 52100)", "handbook value (MODEL §5)"},
-      {"ball", &MaterialsParameters::ball, "balls (Si3N4)", "handbook value (MODEL §5)"},
+      {"ring", &MaterialsParameters::ring, "rings (GCr15, SAE 52100)", "handbook value (docs/MODEL.md §5)"},
+      {"ball", &MaterialsParameters::ball, "balls (Si3N4)", "handbook value (docs/MODEL.md §5)"},
   };
   for (const Material& m : materials) {
     const std::string prefix = std::string("materials.") + m.name + ".";
@@ -187,13 +187,13 @@ std::vector<KeySpec> BuildModelKeys() {
                   "bearing width; paper Table 1"));
   k.push_back(WithRelated(
       Key("tdb.pitch_diameter", Field(&P::model, &M::tdb, &T::pitch_diameter), D::kLength, Above(0),
-          "ball pitch diameter d_m, between bore and outer diameter; 71938 pitch diameter, MODEL §9"),
+          "ball pitch diameter d_m, between bore and outer diameter; 71938 pitch diameter, docs/MODEL.md §9"),
       {"tdb.bore_diameter", "tdb.outer_diameter"}));
   k.push_back(WithRelated(
       Key("tdb.end_face_outer_diameter", Field(&P::model, &M::tdb, &T::end_face_outer_diameter), D::kLength,
           Above(0),
           "outer diameter of the inner ring's end-face annulus (R_2), larger than the bore and at most the "
-          "outer diameter; R_1..R_2 = 95..105 mm, MODEL §9"),
+          "outer diameter; R_1..R_2 = 95..105 mm, docs/MODEL.md §9"),
       {"tdb.bore_diameter", "tdb.outer_diameter"}));
   k.push_back(WithRelated(Key("tdb.radial_clearance", Field(&P::model, &M::tdb, &T::radial_clearance),
                               D::kLength, Above(0),
@@ -210,21 +210,21 @@ std::vector<KeySpec> BuildModelKeys() {
                       Above(0), "inner-ring polar moment of inertia J_b",
                       "thick ring m (R_1^2 + R_2^2)/2 between bore and end-face outer radius"));
 
-  // ball set between the rings (MODEL §4)
+  // ball set between the rings (docs/MODEL.md §4)
   k.push_back(Key("tdb.balls.radial_stiffness", Field(&P::model, &M::tdb, &T::balls, &B::radial_stiffness),
-                  D::kStiffness, Above(0), "ball-set radial stiffness K_b, linearized; MODEL §9"));
+                  D::kStiffness, Above(0), "ball-set radial stiffness K_b, linearized; docs/MODEL.md §9"));
   k.push_back(Key("tdb.balls.radial_damping", Field(&P::model, &M::tdb, &T::balls, &B::radial_damping),
-                  D::kDamping, AtLeast(0), "ball-set radial damping C_b; MODEL §9"));
+                  D::kDamping, AtLeast(0), "ball-set radial damping C_b; docs/MODEL.md §9"));
   k.push_back(Key("tdb.balls.axial_stiffness", Field(&P::model, &M::tdb, &T::balls, &B::axial_stiffness),
-                  D::kStiffness, Above(0), "ball-set axial stiffness, linearized; MODEL §9"));
+                  D::kStiffness, Above(0), "ball-set axial stiffness, linearized; docs/MODEL.md §9"));
   k.push_back(Key("tdb.balls.axial_damping", Field(&P::model, &M::tdb, &T::balls, &B::axial_damping),
-                  D::kDamping, AtLeast(0), "ball-set axial damping; MODEL §9"));
+                  D::kDamping, AtLeast(0), "ball-set axial damping; docs/MODEL.md §9"));
   k.push_back(Key("tdb.balls.count", Field(&P::model, &M::tdb, &T::balls, &B::count), D::kDimensionless,
                   AtLeast(3),
-                  "number of balls Z; estimate: a 71938AC (190x260x33) carries ~40-50 balls (MODEL §4)"));
+                  "number of balls Z; estimate: a 71938AC (190x260x33) carries ~40-50 balls (docs/MODEL.md §4)"));
   k.push_back(WithRelated(
       Key("tdb.balls.diameter", Field(&P::model, &M::tdb, &T::balls, &B::diameter), D::kLength, Above(0),
-          "ball diameter D_w, below the ring section; estimate: 11-13 mm balls for this section (MODEL §4)"),
+          "ball diameter D_w, below the ring section; estimate: 11-13 mm balls for this section (docs/MODEL.md §4)"),
       {"tdb.outer_diameter", "tdb.bore_diameter"}));
   k.push_back(Key("tdb.balls.contact_angle", Field(&P::model, &M::tdb, &T::balls, &B::contact_angle), D::kAngle,
                   Between(0, true, kPi / 2, true, "in (0, pi/2) rad, i.e. (0, 90) deg"),
@@ -241,43 +241,43 @@ std::vector<KeySpec> BuildModelKeys() {
   // outer ring to housing (the paper's Figure 2: K_r, C_r, K_a, C_a)
   k.push_back(Key("tdb.support.radial_stiffness", Field(&P::model, &M::tdb, &T::support, &S::radial_stiffness),
                   D::kStiffness, Above(0),
-                  "support radial stiffness K_r; MODEL §9: series K_eff = 5.26e8 N/m puts sqrt(K_eff/m_r) at "
+                  "support radial stiffness K_r; docs/MODEL.md §9: series K_eff = 5.26e8 N/m puts sqrt(K_eff/m_r) at "
                   "4000 r/min"));
   k.push_back(Key("tdb.support.radial_damping", Field(&P::model, &M::tdb, &T::support, &S::radial_damping),
-                  D::kDamping, AtLeast(0), "support radial damping C_r; MODEL §9"));
+                  D::kDamping, AtLeast(0), "support radial damping C_r; docs/MODEL.md §9"));
   k.push_back(Key("tdb.support.axial_stiffness", Field(&P::model, &M::tdb, &T::support, &S::axial_stiffness),
-                  D::kStiffness, Above(0), "support axial stiffness K_a; MODEL §9"));
+                  D::kStiffness, Above(0), "support axial stiffness K_a; docs/MODEL.md §9"));
   k.push_back(Key("tdb.support.axial_damping", Field(&P::model, &M::tdb, &T::support, &S::axial_damping),
                   D::kDamping, AtLeast(0),
-                  "support axial damping C_a; MODEL §9: the axial bounce dies out after several impacts"));
+                  "support axial damping C_a; docs/MODEL.md §9: the axial bounce dies out after several impacts"));
 
-  // bearing drag torque on the inner ring (MODEL §4)
+  // bearing drag torque on the inner ring (docs/MODEL.md §4)
   k.push_back(Choice("tdb.drag.model", Field(&P::model, &M::tdb, &T::drag, &G::model),
                      {"palmgren", "constant_friction"},
-                     "bearing drag torque law on the inner ring (MODEL §4)"));
+                     "bearing drag torque law on the inner ring (docs/MODEL.md §4)"));
   k.push_back(Key("tdb.drag.friction", Field(&P::model, &M::tdb, &T::drag, &G::friction), D::kDimensionless,
                   AtLeast(0), "bearing internal COF mu_b of the constant_friction law; paper Table 1"));
   k.push_back(Key("tdb.drag.f0", Field(&P::model, &M::tdb, &T::drag, &G::f0), D::kDimensionless, AtLeast(0),
                   "Palmgren lubrication factor f0: 2 grease single row, 3.3 oil bath"));
   k.push_back(Key("tdb.drag.viscosity", Field(&P::model, &M::tdb, &T::drag, &G::viscosity),
                   D::kKinematicViscosity, AtLeast(0),
-                  "lubricant kinematic viscosity nu; MODEL §9 (grease-like)"));
+                  "lubricant kinematic viscosity nu; docs/MODEL.md §9 (grease-like)"));
   k.push_back(Key("tdb.drag.regularization_speed", Field(&P::model, &M::tdb, &T::drag, &G::regularization_speed),
                   D::kAngularSpeed, Above(0), "width of the smooth sign of the drag torque at zero speed"));
 
   // rotor-inner ring contacts
   k.push_back(Choice("contact.law", Field(&P::model, &M::contact, &C::law),
                      {"hunt_crossley", "lankarani_nikravesh", "flores", "linear"},
-                     "normal contact force law (MODEL §2); hunt_crossley is the paper's"));
+                     "normal contact force law (docs/MODEL.md §2); hunt_crossley is the paper's"));
   k.push_back(Key("contact.friction", Field(&P::model, &M::contact, &C::friction), D::kDimensionless, AtLeast(0),
                   "Coulomb friction coefficient mu between rotor and inner ring; paper Table 1"));
   k.push_back(Key("contact.kappa", Field(&P::model, &M::contact, &C::kappa), D::kSlowness, AtLeast(0),
-                  "Hunt-Crossley damping factor kappa of both contacts; middle of the paper's 0.08-0.2 (MODEL §9)"));
+                  "Hunt-Crossley damping factor kappa of both contacts; middle of the paper's 0.08-0.2 (docs/MODEL.md §9)"));
   k.push_back(Key("contact.restitution", Field(&P::model, &M::contact, &C::restitution), D::kDimensionless,
                   Between(0, true, 1, false), "coefficient of restitution e of lankarani_nikravesh and flores"));
   k.push_back(Choice("contact.slip_velocity", Field(&P::model, &M::contact, &C::slip_velocity),
                      {"contact_point", "paper_literal"},
-                     "contact_point: both surface velocities at the contact point (MODEL §3); paper_literal: "
+                     "contact_point: both surface velocities at the contact point (docs/MODEL.md §3); paper_literal: "
                      "the paper's V_r, V_b"));
   k.push_back(Flag("contact.end_face_in_plane_friction",
                    Field(&P::model, &M::contact, &C::end_face_in_plane_friction),
@@ -290,8 +290,8 @@ std::vector<KeySpec> BuildModelKeys() {
     const char* what;
   };
   const Surface surfaces[] = {
-      {"radial", &C::radial, "journal on bore; MODEL §9: conformal line contact"},
-      {"axial", &C::axial, "rotor shoulder on the end face; MODEL §9: ~5 um approach under m_r g"},
+      {"radial", &C::radial, "journal on bore; docs/MODEL.md §9: conformal line contact"},
+      {"axial", &C::axial, "rotor shoulder on the end face; docs/MODEL.md §9: ~5 um approach under m_r g"},
   };
   for (const Surface& s : surfaces) {
     const std::string prefix = std::string("contact.") + s.name + ".";
@@ -317,9 +317,9 @@ std::vector<KeySpec> BuildModelKeys() {
                   "allowable contact stress for the verdict; ISO 76 reference for hardened bearing steel in line "
                   "contact (lower it for a soft journal)"));
 
-  // thermal network (MODEL §5)
+  // thermal network (docs/MODEL.md §5)
   k.push_back(Flag("thermal.enabled", Field(&P::model, &M::thermal, &ThermalParameters::enabled),
-                   "thermal network on/off (MODEL §5)"));
+                   "thermal network on/off (docs/MODEL.md §5)"));
   k.push_back(Key("thermal.ambient_temperature", Field(&P::model, &M::thermal,
                                                        &ThermalParameters::ambient_temperature),
                   D::kTemperature, Above(0), "ambient and initial temperature; 20 degC"));
@@ -379,8 +379,8 @@ std::vector<KeySpec> BuildModelKeys() {
                         Field(&P::model, &M::thermal, &H::resistance, path.member), D::kThermalResistance,
                         Between(0, true, kInfinity, true, "> 0 (use a large value to cut a path)"),
                         std::string("thermal resistance of the path ") + path.what,
-                        path.convection ? "by the thermal network from geometry and the surface speed (MODEL §5)"
-                                        : "by the thermal network from geometry and materials (MODEL §5)"));
+                        path.convection ? "by the thermal network from geometry and the surface speed (docs/MODEL.md §5)"
+                                        : "by the thermal network from geometry and materials (docs/MODEL.md §5)"));
   }
 
   k.push_back(Key("environment.gravity", Field(&P::model, &M::environment, &EnvironmentParameters::gravity),

@@ -2,7 +2,7 @@
 // SimulationOptions), with its kind, default, SI unit, allowed range, meaning, and accessors into the structs.
 //
 // Defaults are read from default-constructed structs, never written here a second time, so core/parameters.h
-// stays the one place a default lives. The dotted names are the contract of INTERFACE.md.
+// stays the one place a default lives. The dotted names are the contract users write (the README, `tdb init`).
 #ifndef TDB_STUDY_MODEL_KEYS_H_
 #define TDB_STUDY_MODEL_KEYS_H_
 

@@ -1,4 +1,5 @@
-# One GoogleTest executable per test file; CTest labels by folder: unit, physics, regression, cli.
+# One GoogleTest executable per test file (every test file is NAME_test.cc, its executable NAME_test); CTest
+# labels by folder: unit, physics, regression, optim, calibration, study, cli, report.
 find_package(GTest 1.12 REQUIRED)
 include(GoogleTest)
 
@@ -10,7 +11,8 @@ function(tdb_add_test_folder folder label)
     set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
     target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main GTest::gmock)
     target_compile_definitions(${name} PRIVATE TDB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                               TDB_BINARY_DIR="${PROJECT_BINARY_DIR}")
+                                               TDB_BINARY_DIR="${PROJECT_BINARY_DIR}"
+                                               TDB_CMAKE_COMMAND="${CMAKE_COMMAND}")
     tdb_warnings(${name})
     gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
   endforeach()

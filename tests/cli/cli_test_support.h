@@ -43,9 +43,10 @@ struct Outcome {
   std::string err;
 };
 
-// runs `tdb ARGS...` in `folder`
-inline Outcome RunTdb(const std::filesystem::path& folder, const std::vector<std::string>& args) {
-  std::string command = "cd " + Quote(folder.string()) + " && " + Quote(kTdb);
+// runs `PROGRAM ARGS...` in `folder`
+inline Outcome RunProgram(const std::filesystem::path& folder, const std::string& program,
+                          const std::vector<std::string>& args) {
+  std::string command = "cd " + Quote(folder.string()) + " && " + Quote(program);
   for (const std::string& arg : args) command += " " + Quote(arg);
   command += " 2>" + Quote((folder / ".stderr").string());
   Outcome outcome;
@@ -58,6 +59,11 @@ inline Outcome RunTdb(const std::filesystem::path& folder, const std::vector<std
   outcome.err = Read(folder / ".stderr");
   std::filesystem::remove(folder / ".stderr");
   return outcome;
+}
+
+// runs `tdb ARGS...` (the one just built) in `folder`
+inline Outcome RunTdb(const std::filesystem::path& folder, const std::vector<std::string>& args) {
+  return RunProgram(folder, kTdb, args);
 }
 
 // A test with a fresh folder of its own (dir_, removed afterwards) and `tdb` run in it.

@@ -554,7 +554,7 @@ TEST_F(Sweep, WaterfallBench) {
   EXPECT_THAT(o.out, ::testing::ContainsRegex("summaries \\(wall times aside\\) +identical"));
 }
 
-// MODEL §10 and the paper's §3: whirl below sqrt(K_eff/m_r), whip above, one change along the drop speed
+// docs/MODEL.md §10 and the paper's §3: whirl below sqrt(K_eff/m_r), whip above, one change along the drop speed
 TEST_F(Sweep, LimitSpeedOfTheDefaultModel) {
   const Outcome o = RunStudy("l",
                              "study: {name: l, kind: sweep}\nsimulation: {duration: 1 s}\n"

@@ -282,7 +282,7 @@ TEST_F(TdbCommand, RunWritesTheThreeFiles) {
   for (const char* name : {"steps", "rhs_evaluations", "jacobian_evaluations", "events", "wall_time_s"})
     EXPECT_TRUE(metrics["solver"].contains(name)) << name;
   EXPECT_GT(metrics["solver"]["steps"].get<long>(), 0);
-  // the rotor falls 0.3 mm onto the end face after sqrt(2 c_a / g) = 7.8 ms (MODEL §10)
+  // the rotor falls 0.3 mm onto the end face after sqrt(2 c_a / g) = 7.8 ms (docs/MODEL.md §10)
   EXPECT_NEAR(metrics["first_axial_impact_s"].get<double>(), 7.82e-3, 0.2e-3);
 
   const std::string csv = Read(dir_ / "out" / "timeseries.csv");

@@ -62,7 +62,7 @@ inline void ExpectValidSvgWithLabels(const std::string& svg, const std::vector<s
 
 inline bool ChromiumInstalled() { return std::system("command -v chromium > /dev/null 2>&1") == 0; }
 
-// Headless Chromium's screenshot of a page (the flags of DEPENDENCIES.md) at 1280 x 2000; its PNG size in bytes,
+// Headless Chromium's screenshot of a page (the flags report/report.cc starts it with) at 1280 x 2000; its PNG size in bytes,
 // 0 when Chromium failed.
 inline std::uintmax_t ScreenshotBytes(const std::filesystem::path& page, const std::filesystem::path& scratch) {
   std::filesystem::create_directories(scratch);

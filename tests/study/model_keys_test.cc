@@ -9,7 +9,7 @@
 namespace tdb::study {
 namespace {
 
-// INTERFACE.md "Model keys", verbatim
+// the model keys of the README and of the first study files, verbatim: the names users write
 const char* const kContractKeys[] = {
     "rotor.mass", "rotor.polar_inertia", "rotor.eccentricity", "rotor.drop_speed",
     "tdb.bore_diameter", "tdb.outer_diameter", "tdb.width", "tdb.pitch_diameter", "tdb.end_face_outer_diameter",
@@ -41,7 +41,7 @@ const char* const kExtraKeys[] = {
     "materials.ball.elastic_modulus", "materials.ball.poisson_ratio", "materials.ball.thermal_conductivity",
     "materials.ball.specific_heat", "materials.ball.density", "materials.ball.thermal_expansion",
     "materials.allowable_contact_stress", "simulation.max_steps",
-    // the thermal network (MODEL §5)
+    // the thermal network (docs/MODEL.md §5)
     "thermal.bearing_heat_to_balls", "thermal.rotor_node_length", "thermal.housing_mass", "thermal.housing_area",
     "thermal.housing_convection", "thermal.contact_conductance", "thermal.ball_contact_radius",
     "thermal.runaway_temperature", "thermal.resistance.rotor_ring", "thermal.resistance.ring_balls",

@@ -76,7 +76,7 @@ TEST(Units, ConversionTable) {
 }
 
 TEST(Units, EveryUnitOfTheContractIsKnown) {
-  // INTERFACE.md's list, verbatim
+  // the README's list ("Writing a study"), verbatim
   for (const char* name : {"m", "mm", "um", "s", "ms", "kg", "g", "N", "kN", "N/m", "N/mm", "N/m^1.5", "N*s/m",
                            "rad/s", "rpm", "Hz", "Pa", "MPa", "GPa", "K", "degC", "W/(m*K)", "J/(kg*K)", "kg*m^2",
                            "m^2/s", "mm^2/s", "s/m"})

@@ -1,4 +1,4 @@
-// End-face friction (paper §2.2, MODEL §3, core/end_face_friction.h): the quadrature, the paper's closed-form
+// End-face friction (paper §2.2, docs/MODEL.md §3, core/end_face_friction.h): the quadrature, the paper's closed-form
 // torque in pure spin, pure translation, dissipation, symmetries, and agreement with an independent brute-force
 // integration (housing frame, composite Gauss-Legendre graded toward the slip centre) in every slip regime.
 #include "core/end_face_friction.h"
@@ -19,7 +19,7 @@
 namespace tdb {
 namespace {
 
-constexpr double kR1 = 0.095, kR2 = 0.105;  // [m] MODEL §9 annulus
+constexpr double kR1 = 0.095, kR2 = 0.105;  // [m] docs/MODEL.md §9 annulus
 constexpr double kV = 1e-3;                 // [m/s] default regularization half-width
 constexpr double kLoad = 3e4, kMu = 0.15;   // [N], [-]
 const double kArea = kPi * (kR2 * kR2 - kR1 * kR1);

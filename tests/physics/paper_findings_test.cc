@@ -1,4 +1,4 @@
-// The paper's qualitative findings (its §3, MODEL §10) on the default model, each as a test.
+// The paper's qualitative findings (its §3, docs/MODEL.md §10) on the default model, each as a test.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -73,7 +73,7 @@ TEST(PaperFindingsTest, SubsynchronousForwardWhipAt6000rpmWithLargerOrbitAndForc
 }
 
 TEST(PaperFindingsTest, LimitSpeedBetweenWhirlAndWhipIsNearTheCombinedNaturalFrequency) {
-  // sqrt(K_eff / m_r) of the series contact, ball set and support: 4000 r/min (MODEL §9)
+  // sqrt(K_eff / m_r) of the series contact, ball set and support: 4000 r/min (docs/MODEL.md §9)
   const ModelParameters p;
   const double k_eff = 1.0 / (1.0 / p.contact.radial.stiffness + 1.0 / p.tdb.balls.radial_stiffness +
                               1.0 / p.tdb.support.radial_stiffness);

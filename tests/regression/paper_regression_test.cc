@@ -23,7 +23,7 @@ struct Tolerance {
 // Integrator-level changes move the metrics by ~1e-3 (README, numerics); physics changes move them by more.
 Tolerance ToleranceFor(const std::string& name) {
   if (name.rfind("solver.", 0) == 0) return {0.25, 0};        // step and rhs counts: +-25 %
-  if (name == "energy_residual") return {0, 1e-6};            // MODEL §6
+  if (name == "energy_residual") return {0, 1e-6};            // docs/MODEL.md §6
   if (name == "whirl_state" || name == "thermal_runaway") return {0, 0};
   if (name.rfind("temperature_rise_K.", 0) == 0) return {0.02, 0.01};
   if (name.rfind("max_temperature_K.", 0) == 0) return {0, 0.2};

@@ -1,4 +1,4 @@
-// The analytic checks of MODEL §10 that need no thermal model, each on a whole simulated drop.
+// The analytic checks of docs/MODEL.md §10 that need no thermal model, each on a whole simulated drop.
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -107,7 +107,7 @@ TEST(AnalyticDropTest, RestitutionFollowsTheExactHuntCrossleyRelationInKappaTime
     const double expected = HuntCrossleyRestitution(p.contact.kappa, ImpactSpeed(p));
     EXPECT_NEAR(measured, expected, 3e-3 * expected) << "kappa v " << kappa_v;
   }
-  // MODEL §2: at the paper's drop (0.077 m/s) and kappa = 0.1 s/m contact damping alone barely dissipates
+  // docs/MODEL.md §2: at the paper's drop (0.077 m/s) and kappa = 0.1 s/m contact damping alone barely dissipates
   EXPECT_NEAR(HuntCrossleyRestitution(0.1, ImpactSpeed(ModelParameters{})), 0.992, 1e-3);
 }
 
@@ -141,7 +141,7 @@ TEST(AnalyticDropTest, RingSpinsUpAtTheEndFaceTorqueOverItsInertia) {
   EXPECT_NEAR(ring[i], predicted, 5e-3 * ring[i]);
 }
 
-// The synchronous-whirl orbit (MODEL §10): F = K_eff (rho - c_r) = m Omega^2 (rho + e).
+// The synchronous-whirl orbit (docs/MODEL.md §10): F = K_eff (rho - c_r) = m Omega^2 (rho + e).
 TEST(AnalyticDropTest, SynchronousWhirlOrbitRadiusMatchesTheClosedFormBelowTheLimitSpeed) {
   const ModelParameters p;
   const double k_eff = 1.0 / (1.0 / p.contact.radial.stiffness + 1.0 / p.tdb.balls.radial_stiffness +

@@ -105,7 +105,7 @@ TEST(TouchdownModelTest, JacobianMatchesCentralDifferencesInsideTheFrictionBand)
 }
 
 TEST(TouchdownModelTest, MechanicalEnergyChangesAtMinusTheDissipatedPower) {
-  // dE/dt along the flow equals minus the sum of the dissipation rates (MODEL §6), for several laws
+  // dE/dt along the flow equals minus the sum of the dissipation rates (docs/MODEL.md §6), for several laws
   for (ContactLaw law : {ContactLaw::kHuntCrossley, ContactLaw::kLinear, ContactLaw::kFlores}) {
     ModelParameters p;
     p.contact.law = law;

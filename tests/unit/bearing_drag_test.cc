@@ -1,4 +1,4 @@
-// Drag torque of the TDB ball bearing (MODEL §4, core/bearing_drag.h): Palmgren M0 and M1 in SI against hand
+// Drag torque of the TDB ball bearing (docs/MODEL.md §4, core/bearing_drag.h): Palmgren M0 and M1 in SI against hand
 // computations and the catalogue formula, and the constant-friction law.
 #include "core/bearing_drag.h"
 
@@ -9,7 +9,7 @@
 namespace tdb {
 namespace {
 
-constexpr double kPitch = 0.225;  // [m] d_m of the 71938 (MODEL §9)
+constexpr double kPitch = 0.225;  // [m] d_m of the 71938 (docs/MODEL.md §9)
 
 DragParameters Palmgren() {
   DragParameters drag;  // defaults: Palmgren, f0 = 2, nu = 20 mm^2/s
@@ -33,7 +33,7 @@ TEST(BearingDrag, PalmgrenBelowTheSwitchIsConstant) {
 }
 
 TEST(BearingDrag, PalmgrenStepAtTheSwitchIsTheFourPercentOfModelSection4) {
-  // the branches do not meet: 36008 (2e-4)^(2/3) = 123.15 against 128 (the formula of MODEL §4, kept as is)
+  // the branches do not meet: 36008 (2e-4)^(2/3) = 123.15 against 128 (the formula of docs/MODEL.md §4, kept as is)
   const double below = DragTorqueMagnitude(Palmgren(), kPitch, 1e5, 10.0 * (1 - 1e-9), {});
   const double above = DragTorqueMagnitude(Palmgren(), kPitch, 1e5, 10.0 * (1 + 1e-9), {});
   EXPECT_NEAR(above / below, 123.1456 / 128.0, 1e-5);

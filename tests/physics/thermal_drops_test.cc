@@ -1,4 +1,4 @@
-// The thermal model on whole drops (MODEL §5, the thermal issue's checks).
+// The thermal model on whole drops (docs/MODEL.md §5, the thermal issue's checks).
 #include <cmath>
 #include <map>
 #include <string>

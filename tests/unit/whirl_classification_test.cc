@@ -1,5 +1,5 @@
 // The settle-window analysis on synthetic orbits: whirl speed, ratio, directivity, contact fraction, the
-// whirl state of MODEL §8, and the full spectrum of the waterfall.
+// whirl state of docs/MODEL.md §8, and the full spectrum of the waterfall.
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -58,7 +58,7 @@ TEST(WhirlClassificationTest, SlowerForwardWhirlIsDryFrictionWhip) {
   EXPECT_NEAR(m.whirl_ratio, 0.6, 1e-6);
   EXPECT_GT(m.directivity_index, 0.99);
   EXPECT_EQ(m.whirl_state, WhirlState::kSubsynchronousWhip);
-  // the band edges of MODEL §8: 3 % off synchronous is still whirl, 4 % is whip
+  // the band edges of docs/MODEL.md §8: 3 % off synchronous is still whirl, 4 % is whip
   EXPECT_EQ(Analyze(FullRub(1e-3, 0.975 * kSpin)).whirl_state, WhirlState::kSynchronousWhirl);
   EXPECT_EQ(Analyze(FullRub(1e-3, 0.96 * kSpin)).whirl_state, WhirlState::kSubsynchronousWhip);
   EXPECT_EQ(Analyze(FullRub(1e-3, 1.05 * kSpin)).whirl_state, WhirlState::kSupersynchronousWhirl);

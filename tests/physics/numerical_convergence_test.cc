@@ -1,4 +1,4 @@
-// The numerical choices must not show in the results (MODEL §7): halving the integrator tolerance or the
+// The numerical choices must not show in the results (docs/MODEL.md §7): halving the integrator tolerance or the
 // friction regularization width moves every headline metric of both paper cases by less than 0.5 %.
 #include <cmath>
 #include <string>

@@ -1,4 +1,4 @@
-// Normal contact laws (MODEL §2, core/contact_laws.h): hand-computed forces, the clip at zero, analytic
+// Normal contact laws (docs/MODEL.md §2, core/contact_laws.h): hand-computed forces, the clip at zero, analytic
 // derivatives, elastic energy, the exact Hunt-Crossley restitution and the restitution of the other laws
 // from a numerically integrated impact, and the Hertz line-contact pressure.
 #include "core/contact_laws.h"
@@ -33,7 +33,7 @@ TEST(ContactCoefficients, KappaDefaultsToTheContactWideValueAndCanBeSetPerSurfac
   p.axial.kappa = 0.2;
   EXPECT_EQ(RadialContactCoefficients(p).kappa, 0.12);
   EXPECT_EQ(AxialContactCoefficients(p).kappa, 0.2);
-  // the per-surface stiffness and exponent (MODEL §9 defaults)
+  // the per-surface stiffness and exponent (docs/MODEL.md §9 defaults)
   EXPECT_EQ(RadialContactCoefficients(p).stiffness, 5e9);
   EXPECT_EQ(RadialContactCoefficients(p).exponent, 1.0);
   EXPECT_EQ(AxialContactCoefficients(p).stiffness, 2.5e12);
@@ -210,7 +210,7 @@ double ImpactRestitution(const ContactLawCoefficients& c, double mass, double v0
 }
 
 TEST(HuntCrossleyRestitution, PaperDropHeightGivesAboutPoint992) {
-  // MODEL §2: v = sqrt(2 g c_a) = 0.0767 m/s, kappa = 0.1 s/m: e ~ 1 - kappa v + (kappa v)^2 = 0.99239
+  // docs/MODEL.md §2: v = sqrt(2 g c_a) = 0.0767 m/s, kappa = 0.1 s/m: e ~ 1 - kappa v + (kappa v)^2 = 0.99239
   EXPECT_NEAR(HuntCrossleyRestitution(0.1, 0.0767), 0.99239, 5e-5);
 }
 
