@@ -16,7 +16,7 @@
 #include <ceres/cost_function.h>
 #include <ceres/loss_function.h>
 
-#include "calibration/calibration.h"
+#include "calibration/problem.h"
 #include "calibration/fit_setup.h"
 #include "core/simulation.h"
 

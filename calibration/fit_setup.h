@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "calibration/calibration.h"
+#include "calibration/problem.h"
 #include "core/time_series.h"
 
 namespace tdb::calibration::internal {

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "optim/finite_difference.h"
 #include "optim/solver_adapters.h"
 
 namespace tdb::optim {

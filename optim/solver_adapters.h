@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "optim/evaluator.h"
-#include "optim/optimizer.h"
+#include "optim/optimizer_options.h"
 
 namespace tdb::optim {
 

@@ -9,9 +9,9 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <openssl/evp.h>
 
 #include "cli/csv.h"
-#include "report/report.h"
 #include "study/model_keys.h"
 #include "study/units.h"
 
@@ -29,6 +29,15 @@ std::optional<Json> ReadJson(const std::filesystem::path& path) {
   Json json = Json::parse(*text, nullptr, false);
   if (json.is_discarded()) return std::nullopt;
   return json;
+}
+
+std::string Sha256Hex(const std::string& text) {
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  EVP_Digest(text.data(), text.size(), digest, &length, EVP_sha256(), nullptr);
+  std::string hex;
+  for (unsigned int i = 0; i < length; ++i) hex += fmt::format("{:02x}", digest[i]);
+  return hex;
 }
 
 std::string Escape(std::string_view text) {

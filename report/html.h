@@ -26,6 +26,9 @@ std::optional<std::string> ReadText(const std::filesystem::path& path);
 // summary.json (or any JSON file) parsed; nothing when missing or not JSON (an interrupted run).
 std::optional<Json> ReadJson(const std::filesystem::path& path);
 
+// Lower-case hex SHA-256 of a text, for the report's provenance.
+std::string Sha256Hex(const std::string& text);
+
 // Text for HTML: & < > " escaped.
 std::string Escape(std::string_view text);
 

@@ -3,12 +3,11 @@
 #include <cstdlib>
 
 #include <fmt/format.h>
-#include <openssl/evp.h>
 
 #include "cli/atomic_file.h"
+#include "cli/study_loader.h"
 #include "report/html.h"
 #include "report/kinds.h"
-#include "cli/study_loader.h"
 
 namespace tdb::report {
 namespace {
@@ -34,15 +33,6 @@ std::string ShellQuote(const std::string& text) {
 }
 
 }  // namespace
-
-std::string Sha256Hex(const std::string& text) {
-  unsigned char digest[EVP_MAX_MD_SIZE];
-  unsigned int length = 0;
-  EVP_Digest(text.data(), text.size(), digest, &length, EVP_sha256(), nullptr);
-  std::string hex;
-  for (unsigned int i = 0; i < length; ++i) hex += fmt::format("{:02x}", digest[i]);
-  return hex;
-}
 
 ReportOutcome BuildReport(const fs::path& folder) {
   ReportOutcome outcome;

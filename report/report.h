@@ -32,9 +32,6 @@ ReportOutcome BuildReport(const std::filesystem::path& run_folder);
 bool PdfPrinterAvailable();
 std::filesystem::path PrintReportPdf(const std::filesystem::path& report_html);
 
-// Lower-case hex SHA-256 of a text, for the report's provenance.
-std::string Sha256Hex(const std::string& text);
-
 }  // namespace tdb::report
 
 #endif  // TDB_REPORT_REPORT_H_
