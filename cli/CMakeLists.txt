@@ -42,6 +42,7 @@ add_library(tdb_cli STATIC
   study_loader.cc
   sweep_store.cc
   version.cc
+  yaml_reader.cc
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_study.cc)
 add_library(tdb::cli ALIAS tdb_cli)
 target_include_directories(tdb_cli PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

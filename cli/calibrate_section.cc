@@ -10,7 +10,6 @@
 #include <sstream>
 
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include "cli/effective_study.h"
 #include "cli/measured_data.h"
@@ -22,179 +21,67 @@ namespace tdb::cli {
 namespace {
 
 namespace cal = tdb::calibration;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// ---- reading the section
+// what a fitted parameter, and a drop's set, may be
+const ModelKeyUse kFitKey{/*integers=*/false, /*simulation=*/false, "the fit varies real numbers"};
+const ModelKeyUse kDropKey{/*integers=*/false, /*simulation=*/false, "a drop's set takes real numbers"};
 
-struct Reader {
-  std::string source;
-  std::filesystem::path folder;  // of the study file: CSV paths are relative to it
+// the simulated channels a column may be mapped to (besides T_<node>)
+const std::vector<std::string> kChannels = {"t",           "x",           "y",           "z",
+                                            "rotor_speed", "ring_speed",  "whirl_speed", "radial_force",
+                                            "axial_force", "orbit_radius"};
 
-  std::string Where(const YAML::Node& node, int line = 0, int column = 0) const {
-    const YAML::Mark mark = node.Mark();
-    if (mark.line >= 0) return fmt::format("{}:{}:{}", source, mark.line + 1, mark.column + 1);
-    return fmt::format("{}:{}:{}", source, std::max(line, 1), std::max(column, 1));
-  }
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key, const std::string& message) const {
-    throw InputError(fmt::format("{}: {}: {}", Where(node), key, message));
-  }
+const std::vector<std::string> kFeatures = {"first_axial_impact_time", "peak_axial_force",    "bounce_times",
+                                            "ring_spinup_time",        "settled_whirl_speed", "settled_orbit_radius"};
 
-  std::string Describe(const YAML::Node& node) const {
-    if (node.IsMap()) return "a map";
-    if (node.IsSequence()) return "a list";
-    if (node.IsScalar()) return "'" + node.Scalar() + "'";
-    return "nothing";
-  }
-
-  // a map with only the allowed keys; `required` must be present
-  void CheckKeys(const YAML::Node& map, const std::string& key, const std::vector<std::string>& allowed,
-                 const std::vector<std::string>& required) const {
-    if (!map.IsMap()) Fail(map, key, fmt::format("expected a map ({}), got {}", Join(allowed), Describe(map)));
-    for (auto it = map.begin(); it != map.end(); ++it) {
-      const std::string name = it->first.IsScalar() ? it->first.Scalar() : "";
-      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end())
-        Fail(it->first, key + "." + name, fmt::format("unknown key; {} has: {}", key, Join(allowed)));
-    }
-    for (const std::string& name : required)
-      if (!map[name]) Fail(map, key + "." + name, fmt::format("is missing ({} needs: {})", key, Join(required)));
-  }
-
-  static std::string Join(const std::vector<std::string>& items) {
-    std::string joined;
-    for (const std::string& item : items) joined += (joined.empty() ? "" : ", ") + item;
-    return joined;
-  }
-
-  std::string Text(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) Fail(node, key, fmt::format("expected a name, got {}", Describe(node)));
-    return node.Scalar();
-  }
-
-  bool Bool(const YAML::Node& node, const std::string& key) const {
-    const std::string text = Text(node, key);
-    if (text == "true") return true;
-    if (text == "false") return false;
-    Fail(node, key, fmt::format("expected true or false, got '{}'", text));
-  }
-
-  long Integer(const YAML::Node& node, const std::string& key, long low) const {
-    const std::string text = Text(node, key);
-    const std::optional<double> value = ParseNumber(text);
-    if (!value || *value != std::floor(*value) || *value < static_cast<double>(low) || *value > 1e9)
-      Fail(node, key, fmt::format("expected an integer >= {}, got '{}'", low, text));
-    return static_cast<long>(*value);
-  }
-
-  static bool Accepts(Dimension key, Dimension unit) {
-    if (key == unit) return true;
-    return key == Dimension::kContactStiffness &&
-           (unit == Dimension::kStiffness || unit == Dimension::kHertzStiffness);
-  }
-
-  // a number in SI: bare (SI) or "<number> <unit>" of the dimension
-  double Quantity(const YAML::Node& node, const std::string& key, Dimension dimension) const {
-    if (!node.IsScalar())
-      Fail(node, key, fmt::format("expected a number, got {}", Describe(node)));
-    const std::optional<NumberWithUnit> parsed = SplitNumberAndUnit(node.Scalar());
-    if (!parsed)
-      Fail(node, key, fmt::format("expected a number with an optional unit ({}), got '{}'",
-                                  JoinedUnitNamesFor(dimension), node.Scalar()));
-    if (parsed->unit.empty()) return parsed->number;
-    const Unit* unit = FindUnit(parsed->unit);
-    if (!unit || !Accepts(dimension, unit->dimension))
-      Fail(node, key,
-           fmt::format("unit '{}' {}: this is {}, in {}", parsed->unit, unit ? "has the wrong dimension" : "is not known",
-                       DimensionDescription(dimension), JoinedUnitNamesFor(dimension)));
-    const std::optional<double> si = ToSi(*unit, parsed->number_text);
-    if (!si) Fail(node, key, fmt::format("'{}' is not a finite number", node.Scalar()));
-    return *si;
-  }
-
-  double Positive(const YAML::Node& node, const std::string& key, Dimension dimension) const {
-    const double value = Quantity(node, key, dimension);
-    if (!(value > 0)) Fail(node, key, fmt::format("must be > 0, got {}", FormatNumber(value)));
-    return value;
-  }
-
-  const KeySpec& NumericModelKey(const YAML::Node& node, const std::string& key) const {
-    const std::string name = Text(node, key);
-    const KeySpec* spec = FindKey(name);
-    if (!spec) {
-      const std::string suggestion = SuggestKey(name);
-      Fail(node, key,
-           fmt::format("unknown model key '{}'{}", name,
-                       suggestion.empty() ? "" : fmt::format("; did you mean '{}'?", suggestion)));
-    }
-    if (spec->kind != ValueKind::kNumber && spec->kind != ValueKind::kDerivedNumber)
-      Fail(node, key, fmt::format("'{}' is not a numeric model key", name));
-    if (name.rfind("simulation.", 0) == 0)
-      Fail(node, key, fmt::format("'{}' is a simulation option, not a model parameter", name));
-    return *spec;
-  }
-};
-
-std::string IndexKey(const std::string& list, std::size_t i) { return fmt::format("calibrate.{}[{}]", list, i); }
-
-CalibrateDrop ReadDrop(const Reader& r, const YAML::Node& node, std::size_t index, const StudyParameters& base) {
-  const std::string key = IndexKey("drops", index);
-  r.CheckKeys(node, key, {"file", "set", "columns", "duration", "name"}, {"file", "columns"});
+CalibrateDrop ReadDrop(const YamlNode& node, const std::filesystem::path& folder, const StudyParameters& base) {
+  CheckKeys(node, {"file", "set", "columns", "duration", "name"}, {"file", "columns"});
   CalibrateDrop drop;
-  std::filesystem::path file = r.Text(node["file"], key + ".file");
-  if (file.is_relative()) file = r.folder / file;
+  std::filesystem::path file = Text(node.Get("file"));
+  if (file.is_relative()) file = folder / file;
   drop.display_file = file.lexically_normal().string();
   drop.file = std::filesystem::absolute(file).lexically_normal().string();
-  if (const YAML::Node set = node["set"]) {
-    if (!set.IsMap()) r.Fail(set, key + ".set", fmt::format("expected a map of model keys, got {}", r.Describe(set)));
+  if (const YamlNode* set = node.Find("set")) {
+    if (!set->IsMap()) set->Fail(fmt::format("expected a map of model keys, got {}", Describe(*set)));
     StudyParameters check = base;
-    for (auto it = set.begin(); it != set.end(); ++it) {
-      const KeySpec& spec = r.NumericModelKey(it->first, key + ".set");
-      const std::string item = key + ".set." + spec.key;
-      const double value = r.Quantity(it->second, item, spec.dimension);
-      if (!spec.range.Contains(value))
-        r.Fail(it->second, item, fmt::format("must be {}, got {}", spec.range.Describe(spec.SiUnit()), FormatNumber(value)));
+    for (const YamlNode& entry : ModelKeyEntries(*set)) {
+      const KeySpec& spec = NumericModelKey(KeyOf(entry), kDropKey);
+      const double value = ModelValue(spec, entry);
       spec.set(check, value);
       drop.set.emplace_back(spec.key, value);
     }
     if (auto problem = FindProblem(check.model))
-      r.Fail(set, key + ".set", fmt::format("the drop's scenario is not a valid model: {}: {}", problem->key, problem->message));
+      set->Fail(fmt::format("the drop's scenario is not a valid model: {}: {}", problem->key, problem->message));
   }
-  const YAML::Node columns = node["columns"];
+  const YamlNode& columns = node.Get("columns");
   if (!columns.IsMap())
-    r.Fail(columns, key + ".columns",
-           fmt::format("expected a map channel -> {{column, unit, offset}}, e.g. {{t: {{column: time, unit: ms}}, "
-                       "z: {{column: z_um, unit: um}}}}; got {}",
-                       r.Describe(columns)));
+    columns.Fail(fmt::format("expected a map channel -> {{column, unit, offset}}, e.g. {{t: {{column: time, unit: "
+                             "ms}}, z: {{column: z_um, unit: um}}}}; got {}",
+                             Describe(columns)));
   bool have_time = false;
-  for (auto it = columns.begin(); it != columns.end(); ++it) {
-    const std::string channel = r.Text(it->first, key + ".columns");
-    const std::string item = key + ".columns." + channel;
+  for (const YamlNode& entry : columns.children) {
+    const std::string& channel = entry.name;
     const std::optional<Dimension> dimension = ChannelDimension(channel);
-    if (!dimension)
-      r.Fail(it->first, item,
-             "unknown channel; the simulated channels are t, x, y, z, rotor_speed, ring_speed, whirl_speed, "
-             "radial_force, axial_force, orbit_radius, T_<node>");
+    if (!dimension) {
+      const std::string suggestion = ClosestName(channel, kChannels);
+      Fail(entry.key_where, entry.key,
+           fmt::format("unknown channel;{} the simulated channels are {}, T_<node>",
+                       suggestion.empty() ? "" : fmt::format(" did you mean '{}'?", suggestion), Join(kChannels)));
+    }
+    CheckKeys(entry, {"column", "unit", "offset"}, {"column", "unit"});
     ColumnMap map;
     map.channel = channel;
-    map.where = r.Where(it->second);
-    const YAML::Node spec = it->second;
-    r.CheckKeys(spec, item, {"column", "unit", "offset"}, {"column", "unit"});
-    map.column = r.Text(spec["column"], item + ".column");
-    map.unit = r.Text(spec["unit"], item + ".unit");
-    map.where = r.Where(spec["unit"]);
+    map.column = Text(entry.Get("column"));
+    const YamlNode& unit_node = entry.Get("unit");
+    map.unit = Text(unit_node);
+    map.where = unit_node.where.Prefix();
     const Unit* unit = FindUnit(map.unit);
     if (!unit || unit->dimension != *dimension)
-      r.Fail(spec["unit"], item + ".unit",
-             fmt::format("unit '{}' {}; channel '{}' is {}, in {}", map.unit,
-                         unit ? "has the wrong dimension" : "is not known", channel,
-                         DimensionDescription(*dimension), JoinedUnitNamesFor(*dimension)));
-    if (spec["offset"]) {
-      if (*dimension == Dimension::kTemperature) {
-        // an offset is a difference: K, not degC
-        map.offset_si = r.Quantity(spec["offset"], item + ".offset", Dimension::kTemperature);
-      } else {
-        map.offset_si = r.Quantity(spec["offset"], item + ".offset", *dimension);
-      }
-    }
+      unit_node.Fail(fmt::format("unit '{}' {}; channel '{}' is {}, in {}", map.unit,
+                                 unit ? "has the wrong dimension" : "is not known", channel,
+                                 DimensionDescription(*dimension), JoinedUnitNamesFor(*dimension)));
+    // a sensor offset is a difference: K, not degC
+    if (const YamlNode* offset = entry.Find("offset")) map.offset_si = Difference(*offset, *dimension);
     if (channel == "t") {
       drop.time = map;
       have_time = true;
@@ -202,188 +89,171 @@ CalibrateDrop ReadDrop(const Reader& r, const YAML::Node& node, std::size_t inde
       drop.channels.push_back(map);
     }
   }
-  if (!have_time) r.Fail(columns, key + ".columns.t", "is missing: the time column, e.g. t: {column: time, unit: s}");
-  if (drop.channels.empty()) r.Fail(columns, key + ".columns", "maps no measured channel besides t");
-  if (const YAML::Node duration = node["duration"]) drop.duration = r.Positive(duration, key + ".duration", Dimension::kTime);
+  if (!have_time)
+    Fail(columns.where, columns.key + ".t", "is missing: the time column, e.g. t: {column: time, unit: s}");
+  if (drop.channels.empty()) columns.Fail("maps no measured channel besides t");
+  if (const YamlNode* duration = node.Find("duration")) drop.duration = Quantity(*duration, Dimension::kTime, Positive());
   return drop;
 }
 
 }  // namespace
 
-std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YAML::Node& node, const std::string& source,
-                                                                 int line, int column, const StudyParameters& base) {
-  Reader r{source, std::filesystem::path(source).parent_path()};
-  if (!node.IsMap())
-    throw InputError(fmt::format("{}:{}:{}: calibrate: expected a map (drops, parameters, time_series, features, "
-                                 "loss, max_iterations, relative_tolerance, threads), got {}",
-                                 source, line, column, r.Describe(node)));
-  r.CheckKeys(node, "calibrate",
-              {"drops", "parameters", "time_series", "features", "loss", "max_iterations", "relative_tolerance",
-               "threads"},
-              {"drops", "parameters"});
+const std::vector<std::string>& CalibrateSectionKeys() {
+  static const std::vector<std::string> keys = {"drops",    "parameters",     "time_series",        "features",
+                                                "loss",     "max_iterations", "relative_tolerance", "threads"};
+  return keys;
+}
+
+std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode& section, const std::string& source,
+                                                                 const StudyParameters& base) {
+  const std::filesystem::path folder = std::filesystem::path(source).parent_path();
+  CheckSection(section, CalibrateSectionKeys(), {"drops", "parameters"});
   auto definition = std::make_shared<CalibrateDefinition>();
 
-  const YAML::Node drops = node["drops"];
+  const YamlNode& drops = section.Get("drops");
   if (!drops.IsSequence() || drops.size() == 0)
-    r.Fail(drops, "calibrate.drops", fmt::format("expected a list of one or more drops, got {}", r.Describe(drops)));
-  for (std::size_t i = 0; i < drops.size(); ++i) definition->drops.push_back(ReadDrop(r, drops[i], i, base));
+    drops.Fail(fmt::format("expected a list of one or more drops, got {}", Describe(drops)));
+  for (const YamlNode& drop : drops.children) definition->drops.push_back(ReadDrop(drop, folder, base));
 
-  const YAML::Node parameters = node["parameters"];
+  const YamlNode& parameters = section.Get("parameters");
   if (!parameters.IsSequence() || parameters.size() == 0)
-    r.Fail(parameters, "calibrate.parameters",
-           fmt::format("expected a list of one or more parameters, e.g. [{{key: contact.kappa, lower: 0.01 s/m, "
-                       "upper: 1 s/m, initial: 0.3 s/m}}]; got {}",
-                       r.Describe(parameters)));
+    parameters.Fail(
+        fmt::format("expected a list of one or more parameters, e.g. [{{key: contact.kappa, lower: 0.01 s/m, upper: "
+                    "1 s/m, initial: 0.3 s/m}}]; got {}",
+                    Describe(parameters)));
   std::set<std::string> seen;
-  for (std::size_t i = 0; i < parameters.size(); ++i) {
-    const std::string key = IndexKey("parameters", i);
-    const YAML::Node p = parameters[i];
-    r.CheckKeys(p, key, {"key", "lower", "upper", "initial", "scale"}, {"key", "lower", "upper"});
-    const KeySpec& spec = r.NumericModelKey(p["key"], key + ".key");
-    if (!seen.insert(spec.key).second) r.Fail(p["key"], key + ".key", fmt::format("'{}' is fitted twice", spec.key));
+  for (const YamlNode& p : parameters.children) {
+    CheckKeys(p, {"key", "lower", "upper", "initial", "scale"}, {"key", "lower", "upper"});
+    const YamlNode& key = p.Get("key");
+    const KeySpec& spec = NumericModelKey(key, kFitKey);
+    if (!seen.insert(spec.key).second) key.Fail(fmt::format("'{}' is fitted twice", spec.key));
     CalibrateParameter parameter;
     parameter.key = spec.key;
-    parameter.lower = r.Quantity(p["lower"], key + ".lower", spec.dimension);
-    parameter.upper = r.Quantity(p["upper"], key + ".upper", spec.dimension);
+    parameter.lower = ModelValue(spec, p.Get("lower"));
+    parameter.upper = ModelValue(spec, p.Get("upper"));
     if (!(parameter.upper > parameter.lower))
-      r.Fail(p["upper"], key + ".upper",
-             fmt::format("must be > lower ({}), got {}", FormatNumber(parameter.lower), FormatNumber(parameter.upper)));
-    const KeyValue current = spec.get(StudyParameters{ResolveDerivedDefaults(base.model), base.options});
-    parameter.initial = p["initial"] ? r.Quantity(p["initial"], key + ".initial", spec.dimension)
-                                     : current.value_or(0.5 * (parameter.lower + parameter.upper));
+      p.Get("upper").Fail(fmt::format("must be above lower ({}), got {}: the bounds are in the wrong order",
+                                      WithSiUnit(spec, parameter.lower), WithSiUnit(spec, parameter.upper)));
+    const YamlNode* initial = p.Find("initial");
+    const Location& initial_at = initial ? initial->where : p.where;
+    if (initial) {
+      parameter.initial = ModelValue(spec, *initial);
+    } else {
+      // the base model's value (derived ones resolved), else the middle of the bounds
+      const KeyValue current = spec.get(StudyParameters{ResolveDerivedDefaults(base.model), base.options});
+      parameter.initial = current.value_or(0.5 * (parameter.lower + parameter.upper));
+      if (!spec.range.Contains(parameter.initial))
+        Fail(initial_at, p.key + ".initial",
+             fmt::format("must be {}, got {}", spec.range.Describe(spec.SiUnit()), WithSiUnit(spec, parameter.initial)));
+    }
     if (!(parameter.initial >= parameter.lower && parameter.initial <= parameter.upper))
-      r.Fail(p["initial"] ? p["initial"] : p, key + ".initial",
-             fmt::format("must lie in [lower, upper] = [{}, {}], got {}", FormatNumber(parameter.lower),
-                         FormatNumber(parameter.upper), FormatNumber(parameter.initial)));
-    if (!spec.range.Contains(parameter.initial))
-      r.Fail(p["initial"] ? p["initial"] : p, key + ".initial",
-             fmt::format("must be {}, got {}", spec.range.Describe(spec.SiUnit()), FormatNumber(parameter.initial)));
-    if (p["scale"]) {
-      const std::string scale = r.Text(p["scale"], key + ".scale");
-      if (scale != "linear" && scale != "log")
-        r.Fail(p["scale"], key + ".scale", fmt::format("expected linear or log, got '{}'", scale));
-      parameter.log_scale = scale == "log";
+      Fail(initial_at, p.key + ".initial",
+           fmt::format("must be within [lower, upper] = [{}, {}], got {}", WithSiUnit(spec, parameter.lower),
+                       WithSiUnit(spec, parameter.upper), WithSiUnit(spec, parameter.initial)));
+    if (const YamlNode* scale = p.Find("scale")) {
+      parameter.log_scale = OneOf(*scale, {"linear", "log"}) == "log";
       if (parameter.log_scale && !(parameter.lower >= 0 && parameter.initial > 0))
-        r.Fail(p["scale"], key + ".scale", "log scaling needs lower >= 0 and initial > 0");
+        scale->Fail("log scaling needs lower >= 0 and initial > 0");
     }
     definition->parameters.push_back(parameter);
   }
 
-  auto read_drop_index = [&](const YAML::Node& entry, const std::string& key) -> std::size_t {
-    if (!entry["drop"]) return cal::kEveryDrop;
-    const long index = r.Integer(entry["drop"], key + ".drop", 0);
+  auto read_drop_index = [&](const YamlNode& entry) -> std::size_t {
+    const YamlNode* drop = entry.Find("drop");
+    if (!drop) return cal::kEveryDrop;
+    const long index = Integer(*drop, 0);
     if (static_cast<std::size_t>(index) >= definition->drops.size())
-      r.Fail(entry["drop"], key + ".drop",
-             fmt::format("is the index of a drop, 0 to {}; got {}", definition->drops.size() - 1, index));
+      drop->Fail(fmt::format("is the index of a drop, 0 to {}; got {}", definition->drops.size() - 1, index));
     return static_cast<std::size_t>(index);
   };
   double latest_window = 0;  // the latest finite window end: how far the drops are simulated by default
-  if (const YAML::Node series = node["time_series"]) {
-    if (!series.IsSequence())
-      r.Fail(series, "calibrate.time_series", fmt::format("expected a list, got {}", r.Describe(series)));
-    for (std::size_t i = 0; i < series.size(); ++i) {
-      const std::string key = IndexKey("time_series", i);
-      const YAML::Node s = series[i];
-      r.CheckKeys(s, key, {"channel", "sigma", "from", "until", "estimate_offset", "drop"}, {"channel", "sigma"});
+  if (const YamlNode* series = section.Find("time_series")) {
+    if (!series->IsSequence()) series->Fail(fmt::format("expected a list, got {}", Describe(*series)));
+    for (const YamlNode& s : series->children) {
+      CheckKeys(s, {"channel", "sigma", "from", "until", "estimate_offset", "drop"}, {"channel", "sigma"});
       cal::TimeSeriesResidual residual;
-      residual.channel = r.Text(s["channel"], key + ".channel");
+      const YamlNode& channel = s.Get("channel");
+      residual.channel = Text(channel);
       const std::optional<Dimension> dimension = ChannelDimension(residual.channel);
-      if (!dimension || residual.channel == "t")
-        r.Fail(s["channel"], key + ".channel", fmt::format("unknown channel '{}'", residual.channel));
+      if (!dimension || residual.channel == "t") channel.Fail(fmt::format("unknown channel '{}'", residual.channel));
       bool mapped = false;
       for (const CalibrateDrop& drop : definition->drops)
         for (const ColumnMap& map : drop.channels) mapped = mapped || map.channel == residual.channel;
       if (!mapped)
-        r.Fail(s["channel"], key + ".channel",
-               fmt::format("no drop maps a column to channel '{}' (drops[].columns)", residual.channel));
-      residual.drop = read_drop_index(s, key);
-      residual.sigma = r.Positive(s["sigma"], key + ".sigma", *dimension);
-      if (s["from"]) residual.t_begin = r.Quantity(s["from"], key + ".from", Dimension::kTime);
-      if (s["until"]) {
-        residual.t_end = r.Positive(s["until"], key + ".until", Dimension::kTime);
-        if (!(residual.t_end > residual.t_begin)) r.Fail(s["until"], key + ".until", "must be > from");
+        channel.Fail(fmt::format("no drop maps a column to channel '{}' (drops[].columns)", residual.channel));
+      residual.drop = read_drop_index(s);
+      residual.sigma = Quantity(s.Get("sigma"), *dimension, Positive());
+      if (const YamlNode* from = s.Find("from")) residual.t_begin = Quantity(*from, Dimension::kTime);
+      if (const YamlNode* until = s.Find("until")) {
+        residual.t_end = Quantity(*until, Dimension::kTime, Positive());
+        if (!(residual.t_end > residual.t_begin)) until->Fail("must be > from");
         latest_window = std::max(latest_window, residual.t_end);
       }
-      if (s["estimate_offset"]) residual.estimate_offset = r.Bool(s["estimate_offset"], key + ".estimate_offset");
+      if (const YamlNode* estimate = s.Find("estimate_offset")) residual.estimate_offset = Bool(*estimate);
       definition->time_series.push_back(residual);
     }
   }
-  if (const YAML::Node features = node["features"]) {
-    if (!features.IsSequence())
-      r.Fail(features, "calibrate.features", fmt::format("expected a list, got {}", r.Describe(features)));
-    for (std::size_t i = 0; i < features.size(); ++i) {
-      const std::string key = IndexKey("features", i);
-      const YAML::Node f = features[i];
-      r.CheckKeys(f, key, {"kind", "sigma", "from", "until", "contact_threshold", "max_events", "drop", "measured"},
-                  {"kind", "sigma"});
+  if (const YamlNode* features = section.Find("features")) {
+    if (!features->IsSequence()) features->Fail(fmt::format("expected a list, got {}", Describe(*features)));
+    for (const YamlNode& f : features->children) {
+      CheckKeys(f, {"kind", "sigma", "from", "until", "contact_threshold", "max_events", "drop", "measured"},
+                {"kind", "sigma"});
       cal::FeatureResidual residual;
-      const std::string kind = r.Text(f["kind"], key + ".kind");
-      const std::optional<cal::FeatureKind> parsed = cal::FeatureKindFromName(kind);
-      if (!parsed)
-        r.Fail(f["kind"], key + ".kind",
-               fmt::format("unknown feature '{}'; the features are: first_axial_impact_time, peak_axial_force, "
-                           "bounce_times, ring_spinup_time, settled_whirl_speed, settled_orbit_radius",
-                           kind));
+      const YamlNode& kind = f.Get("kind");
+      const std::optional<cal::FeatureKind> parsed = cal::FeatureKindFromName(Text(kind));
+      if (!parsed) kind.Fail(NotOneOfMessage(kind.text, kFeatures));
       residual.kind = *parsed;
       const std::string unit = cal::FeatureUnit(residual.kind);
       const Dimension dimension = unit == "s"     ? Dimension::kTime
                                   : unit == "N"   ? Dimension::kForce
                                   : unit == "m"   ? Dimension::kLength
                                                   : Dimension::kAngularSpeed;
-      residual.drop = read_drop_index(f, key);
-      residual.sigma = r.Positive(f["sigma"], key + ".sigma", dimension);
-      if (f["from"]) residual.t_begin = r.Quantity(f["from"], key + ".from", Dimension::kTime);
-      if (f["until"]) {
-        residual.t_end = r.Positive(f["until"], key + ".until", Dimension::kTime);
+      residual.drop = read_drop_index(f);
+      residual.sigma = Quantity(f.Get("sigma"), dimension, Positive());
+      if (const YamlNode* from = f.Find("from")) residual.t_begin = Quantity(*from, Dimension::kTime);
+      if (const YamlNode* until = f.Find("until")) {
+        residual.t_end = Quantity(*until, Dimension::kTime, Positive());
         latest_window = std::max(latest_window, *residual.t_end);
       }
-      if (f["contact_threshold"])
-        residual.contact_threshold = r.Quantity(f["contact_threshold"], key + ".contact_threshold", Dimension::kForce);
-      if (f["max_events"]) residual.max_events = static_cast<int>(r.Integer(f["max_events"], key + ".max_events", 0));
-      if (const YAML::Node measured = f["measured"]) {
-        if (measured.IsSequence()) {
-          for (std::size_t k = 0; k < measured.size(); ++k)
-            residual.measured.push_back(r.Quantity(measured[k], fmt::format("{}.measured[{}]", key, k), dimension));
+      if (const YamlNode* threshold = f.Find("contact_threshold"))
+        residual.contact_threshold = Quantity(*threshold, Dimension::kForce);
+      if (const YamlNode* events = f.Find("max_events")) residual.max_events = static_cast<int>(Integer(*events, 0));
+      if (const YamlNode* measured = f.Find("measured")) {
+        if (measured->IsSequence()) {
+          for (const YamlNode& value : measured->children) residual.measured.push_back(Quantity(value, dimension));
         } else {
-          residual.measured.push_back(r.Quantity(measured, key + ".measured", dimension));
+          residual.measured.push_back(Quantity(*measured, dimension));
         }
       }
       definition->features.push_back(residual);
     }
   }
   if (definition->time_series.empty() && definition->features.empty())
-    r.Fail(node, "calibrate", "has no residuals: give time_series, features, or both");
+    section.Fail("has no residuals: give time_series, features, or both");
 
   cal::CalibrationOptions& options = definition->options;
-  if (const YAML::Node loss = node["loss"]) {
-    r.CheckKeys(loss, "calibrate.loss", {"kind", "scale"}, {"kind"});
-    const std::string kind = r.Text(loss["kind"], "calibrate.loss.kind");
-    const std::optional<cal::RobustLoss> parsed = cal::RobustLossFromName(kind);
-    if (!parsed) r.Fail(loss["kind"], "calibrate.loss.kind", fmt::format("expected none, huber or cauchy, got '{}'", kind));
-    options.loss = *parsed;
-    if (loss["scale"]) options.loss_scale = r.Positive(loss["scale"], "calibrate.loss.scale", Dimension::kDimensionless);
+  if (const YamlNode* loss = section.Find("loss")) {
+    CheckKeys(*loss, {"kind", "scale"}, {"kind"});
+    options.loss = *cal::RobustLossFromName(OneOf(loss->Get("kind"), {"none", "huber", "cauchy"}));
+    if (const YamlNode* scale = loss->Find("scale")) options.loss_scale = Quantity(*scale, Dimension::kDimensionless, Positive());
   }
-  if (const YAML::Node n = node["max_iterations"])
-    options.max_iterations = static_cast<int>(r.Integer(n, "calibrate.max_iterations", 1));
-  if (const YAML::Node n = node["relative_tolerance"]) {
-    options.relative_tolerance = r.Quantity(n, "calibrate.relative_tolerance", Dimension::kDimensionless);
-    if (!(options.relative_tolerance >= 0 && options.relative_tolerance <= 1e-2))
-      r.Fail(n, "calibrate.relative_tolerance", "must be in [0, 1e-2] (0 = the study's simulation.relative_tolerance)");
-  }
-  if (const YAML::Node n = node["threads"]) options.threads = static_cast<int>(r.Integer(n, "calibrate.threads", 0));
+  if (const YamlNode* n = section.Find("max_iterations")) options.max_iterations = static_cast<int>(Integer(*n, 1));
+  if (const YamlNode* n = section.Find("relative_tolerance"))
+    options.relative_tolerance =
+        Quantity(*n, Dimension::kDimensionless,
+                 Range{0.0, false, 1e-2, false, "in [0, 1e-2] (0: the study's simulation.relative_tolerance)"});
+  if (const YamlNode* n = section.Find("threads")) options.threads = static_cast<int>(Integer(*n, 0));
 
   // the measured data, and how far each drop is simulated
-  for (std::size_t i = 0; i < definition->drops.size(); ++i) {
-    CalibrateDrop& drop = definition->drops[i];
+  for (CalibrateDrop& drop : definition->drops) {
     const CsvTable table = ReadCsvTable(drop.display_file);  // messages name the path as the study gives it
     drop.measured = BuildChannels(table, drop.time, drop.channels);
     const double last = drop.measured.front().times.back();
     if (drop.duration <= 0) drop.duration = latest_window > 0 ? std::min(latest_window, last) : last;
   }
   std::string why;
-  if (!BuildCalibrationProblem(*definition, base).IsValid(&why))
-    throw InputError(fmt::format("{}:{}:{}: calibrate: {}", source, line, column, why));
-  if (!options.IsValid(&why)) throw InputError(fmt::format("{}:{}:{}: calibrate: {}", source, line, column, why));
+  if (!BuildCalibrationProblem(*definition, base).IsValid(&why)) Fail(section.key_where, "calibrate", why);
+  if (!options.IsValid(&why)) Fail(section.key_where, "calibrate", why);
   return definition;
 }
 

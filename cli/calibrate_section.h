@@ -13,24 +13,26 @@
 //     loss: {kind: none | huber | cauchy, scale: 3}
 //     max_iterations: 30
 //     relative_tolerance: 1e-6
+//     threads: 0                # simulations at once; 0: one per core
 #ifndef TDB_CLI_CALIBRATE_SECTION_H_
 #define TDB_CLI_CALIBRATE_SECTION_H_
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cli/study_loader.h"
-
-namespace YAML {
-class Node;
-}
+#include "cli/yaml_reader.h"
 
 namespace tdb::cli {
 
-// Reads the calibrate section `node` (at `line`/`column`, 1-based, of `source`) against the study's base
-// parameters; loads every CSV. Throws InputError with `FILE:LINE:COL: KEY: what is wrong`.
-std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YAML::Node& node, const std::string& source,
-                                                                 int line, int column,
+// The keys of the calibrate section.
+const std::vector<std::string>& CalibrateSectionKeys();
+
+// Reads the calibrate section (`section`, with --set overrides applied) of the study file `source` (CSV paths
+// are relative to its folder) against the study's base parameters; loads every CSV. Throws InputError with
+// `FILE:LINE:COL: KEY: what is wrong`.
+std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode& section, const std::string& source,
                                                                  const StudyParameters& base);
 
 // The calibrate section as the effective study writes it (SI, absolute file paths), or for `tdb init` an

@@ -2,104 +2,29 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
+#include <map>
 #include <set>
 
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include "cli/effective_study.h"
 #include "cli/study_loader.h"
-#include "study/model_keys.h"
-#include "study/units.h"
 #include "optim/design_problem.h"
 #include "optim/optimizer.h"
+#include "study/model_keys.h"
 #include "study/optimize_problem.h"
+#include "study/units.h"
 
 namespace tdb::cli {
 namespace {
 
-struct Parser {
-  std::string source;
-  int line = 1, column = 1;
-  std::map<std::string, std::string> where;  // key path below "optimize." -> "FILE:LINE:COL"
+// what a design variable, and a scenario's set, may be
+const ModelKeyUse kDesignKey{/*integers=*/false, /*simulation=*/false, "the optimizer varies real numbers"};
+const ModelKeyUse kScenarioKey{/*integers=*/false, /*simulation=*/false, "a scenario sets real numbers"};
 
-  std::string At(const YAML::Node& node) const {
-    if (node.IsDefined() && node.Mark().line >= 0)
-      return fmt::format("{}:{}:{}", source, node.Mark().line + 1, node.Mark().column + 1);
-    return fmt::format("{}:{}:{}", source, line, column);
-  }
-  [[noreturn]] void Fail(const std::string& at, const std::string& key, const std::string& message) const {
-    throw InputError(fmt::format("{}: {}: {}", at, key, message));
-  }
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& key, const std::string& message) const {
-    Fail(At(node), key, message);
-  }
-  void Note(const std::string& path, const YAML::Node& node) { where[path] = At(node); }
-
-  // the map's keys must be among `known`
-  void CheckKeys(const YAML::Node& map, const std::string& key, const std::vector<std::string>& known) {
-    if (!map.IsMap()) Fail(map, key, "expected a map");
-    for (auto it = map.begin(); it != map.end(); ++it) {
-      const std::string name = it->first.Scalar();
-      if (std::find(known.begin(), known.end(), name) == known.end()) {
-        std::string list;
-        for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-        Fail(it->first, key + "." + name, fmt::format("unknown key; the keys of '{}' are: {}", key, list));
-      }
-    }
-  }
-
-  std::string Text(const YAML::Node& node, const std::string& key) const {
-    if (!node.IsScalar()) Fail(node, key, "expected a scalar");
-    return node.Scalar();
-  }
-
-  // a number with an optional unit; `dimension` checked when given
-  double Quantity(const YAML::Node& node, const std::string& key, std::optional<Dimension> dimension) const {
-    const std::string text = Text(node, key);
-    const auto split = SplitNumberAndUnit(text);
-    if (!split) Fail(node, key, fmt::format("expected a number, got '{}'", text));
-    if (split->unit.empty()) return split->number;
-    const Unit* unit = FindUnit(split->unit);
-    if (!unit) Fail(node, key, fmt::format("unknown unit '{}'", split->unit));
-    if (dimension && unit->dimension != *dimension &&
-        !(*dimension == Dimension::kContactStiffness &&
-          (unit->dimension == Dimension::kStiffness || unit->dimension == Dimension::kHertzStiffness)))
-      Fail(node, key,
-           fmt::format("'{}' is not a unit of {} (use {})", split->unit, DimensionDescription(*dimension),
-                       JoinedUnitNamesFor(*dimension)));
-    const auto si = ToSi(*unit, split->number_text);
-    if (!si) Fail(node, key, fmt::format("'{}' is not a finite number", text));
-    return *si;
-  }
-
-  const KeySpec& ModelKey(const YAML::Node& node, const std::string& key) const {
-    const std::string name = Text(node, key);
-    const KeySpec* spec = FindKey(name);
-    if (!spec) {
-      const std::string suggestion = SuggestKey(name);
-      Fail(node, key,
-           fmt::format("'{}' is not a model key{}", name,
-                       suggestion.empty() ? std::string(" (`tdb init` lists every key)")
-                                          : fmt::format("; did you mean '{}'?", suggestion)));
-    }
-    if (spec->kind != ValueKind::kNumber && spec->kind != ValueKind::kDerivedNumber)
-      Fail(node, key, fmt::format("'{}' is not a numeric model key", name));
-    if (name.rfind("simulation.", 0) == 0)
-      Fail(node, key, fmt::format("'{}' is a simulation setting shared by every design, not a design key", name));
-    return *spec;
-  }
-
-  double ModelValue(const KeySpec& spec, const YAML::Node& node, const std::string& key) const {
-    const double value = Quantity(node, key, spec.dimension);
-    if (!spec.range.Contains(value))
-      Fail(node, key, fmt::format("{} must be {}", FormatNumber(value), spec.range.Describe(spec.SiUnit())));
-    return value;
-  }
-};
-
-// The location of a library key path: the path, or its nearest recorded parent.
-std::string Locate(const std::map<std::string, std::string>& where, std::string path, const std::string& fallback) {
+// The location of a library key path ("design_variables[1].upper"): the path, or its nearest recorded parent.
+Location Locate(const std::map<std::string, Location>& where, std::string path, const Location& fallback) {
   while (!path.empty()) {
     const auto it = where.find(path);
     if (it != where.end()) return it->second;
@@ -110,42 +35,49 @@ std::string Locate(const std::map<std::string, std::string>& where, std::string 
   return fallback;
 }
 
+std::vector<std::string> AggregationNames(std::initializer_list<optim::Aggregation> aggregations) {
+  std::vector<std::string> names;
+  for (const optim::Aggregation a : aggregations) names.push_back(optim::AggregationName(a));
+  return names;
+}
+
 }  // namespace
 
-OptimizeDefinition ParseOptimizeSection(const YAML::Node& node, const std::string& source, int line, int column,
-                                        const StudyParameters& base) {
-  Parser p;
-  p.source = source;
-  p.line = line;
-  p.column = column;
-  const std::string section_at = fmt::format("{}:{}:{}", source, line, column);
+const std::vector<std::string>& OptimizeSectionKeys() {
+  static const std::vector<std::string> keys = {"scenarios", "design_variables", "objective", "constraints",
+                                                "optimizer"};
+  return keys;
+}
+
+OptimizeDefinition ParseOptimizeSection(const YamlNode& section, const StudyParameters& base) {
+  // where each part is written, by the library's key path below "optimize." (its problems name those)
+  std::map<std::string, Location> where;
+  auto note = [&](const std::string& path, const YamlNode* node) {
+    if (node) where[path] = node->where;
+  };
+  const Location& section_at = section.key_where;
   OptimizeDefinition d;
-  if (!node.IsMap())
-    p.Fail(section_at, "optimize",
-           "is a section: expected scenarios, design_variables, objective, constraints, optimizer beneath it");
-  p.CheckKeys(node, "optimize", {"scenarios", "design_variables", "objective", "constraints", "optimizer"});
+  CheckSection(section, OptimizeSectionKeys(), {"design_variables", "objective"});
 
   // scenarios
-  const YAML::Node scenarios = node["scenarios"];
-  if (scenarios) {
-    if (!scenarios.IsSequence()) p.Fail(scenarios, "optimize.scenarios", "expected a list of {name, set}");
+  if (const YamlNode* scenarios = section.Find("scenarios")) {
+    if (!scenarios->IsSequence())
+      scenarios->Fail(fmt::format("expected a list of {{name, set}}; got {}", Describe(*scenarios)));
     std::set<std::string> names;
-    for (std::size_t i = 0; i < scenarios.size(); ++i) {
-      const std::string key = fmt::format("optimize.scenarios[{}]", i);
-      const YAML::Node s = scenarios[i];
-      p.CheckKeys(s, key, {"name", "set"});
-      p.Note(fmt::format("scenarios[{}]", i), s);
+    for (std::size_t i = 0; i < scenarios->size(); ++i) {
+      const YamlNode& s = (*scenarios)[i];
+      CheckKeys(s, {"name", "set"}, {"name"});
+      note(fmt::format("scenarios[{}]", i), &s);
       OptimizeScenarioDef scenario;
-      if (!s["name"]) p.Fail(s, key, "needs a name");
-      scenario.name = p.Text(s["name"], key + ".name");
+      const YamlNode& name = s.Get("name");
+      scenario.name = Text(name);
       if (scenario.name.empty() || !names.insert(scenario.name).second)
-        p.Fail(s["name"], key + ".name", fmt::format("'{}' is empty or used twice", scenario.name));
-      if (const YAML::Node set = s["set"]) {
-        if (!set.IsMap()) p.Fail(set, key + ".set", "expected a map of model keys and values");
-        for (auto it = set.begin(); it != set.end(); ++it) {
-          const std::string k = key + ".set." + it->first.Scalar();
-          const KeySpec& spec = p.ModelKey(it->first, k);
-          scenario.set.emplace_back(spec.key, p.ModelValue(spec, it->second, k));
+        name.Fail(fmt::format("'{}' is empty or used twice", scenario.name));
+      if (const YamlNode* set = s.Find("set")) {
+        if (!set->IsMap()) set->Fail(fmt::format("expected a map of model keys and values; got {}", Describe(*set)));
+        for (const YamlNode& entry : ModelKeyEntries(*set)) {
+          const KeySpec& spec = NumericModelKey(KeyOf(entry), kScenarioKey);
+          scenario.set.emplace_back(spec.key, ModelValue(spec, entry));
         }
       }
       d.scenarios.push_back(std::move(scenario));
@@ -155,157 +87,139 @@ OptimizeDefinition ParseOptimizeSection(const YAML::Node& node, const std::strin
   }
 
   // design variables
-  const YAML::Node variables = node["design_variables"];
-  if (!variables || !variables.IsSequence() || variables.size() == 0)
-    p.Fail(variables ? p.At(variables) : section_at, "optimize.design_variables",
-           "expected a list of {key, lower, upper, initial, scale}");
+  const YamlNode& variables = section.Get("design_variables");
+  if (!variables.IsSequence() || variables.size() == 0)
+    variables.Fail(
+        fmt::format("expected a list of {{key, lower, upper, initial, scale}}; got {}", Describe(variables)));
   for (std::size_t i = 0; i < variables.size(); ++i) {
-    const std::string key = fmt::format("optimize.design_variables[{}]", i);
     const std::string path = fmt::format("design_variables[{}]", i);
-    const YAML::Node v = variables[i];
-    p.CheckKeys(v, key, {"key", "lower", "upper", "initial", "scale"});
-    p.Note(path, v);
-    for (const char* field : {"key", "lower", "upper"})
-      if (!v[field]) p.Fail(v, key, fmt::format("needs '{}'", field));
+    const YamlNode& v = variables[i];
+    CheckKeys(v, {"key", "lower", "upper", "initial", "scale"}, {"key", "lower", "upper"});
+    note(path, &v);
     OptimizeVariableDef variable;
-    const KeySpec& spec = p.ModelKey(v["key"], key + ".key");
-    p.Note(path + ".key", v["key"]);
+    const YamlNode& key = v.Get("key");
+    const KeySpec& spec = NumericModelKey(key, kDesignKey);
+    note(path + ".key", &key);
     variable.key = spec.key;
     for (std::size_t j = 0; j < d.variables.size(); ++j)
-      if (d.variables[j].key == spec.key)
-        p.Fail(v["key"], key + ".key", fmt::format("'{}' is design_variables[{}] already", spec.key, j));
-    variable.lower = p.ModelValue(spec, v["lower"], key + ".lower");
-    p.Note(path + ".lower", v["lower"]);
-    variable.upper = p.ModelValue(spec, v["upper"], key + ".upper");
-    p.Note(path + ".upper", v["upper"]);
+      if (d.variables[j].key == spec.key) key.Fail(fmt::format("'{}' is design_variables[{}] already", spec.key, j));
+    const YamlNode& lower = v.Get("lower");
+    const YamlNode& upper = v.Get("upper");
+    variable.lower = ModelValue(spec, lower);
+    note(path + ".lower", &lower);
+    variable.upper = ModelValue(spec, upper);
+    note(path + ".upper", &upper);
     if (!(variable.lower < variable.upper))
-      p.Fail(v["upper"], key + ".upper",
-             fmt::format("{} must be > lower {} ({}): the bounds are in the wrong order", FormatNumber(variable.upper),
-                         FormatNumber(variable.lower), spec.key));
-    if (v["scale"]) {
-      const std::string scale = p.Text(v["scale"], key + ".scale");
-      if (scale != "linear" && scale != "log")
-        p.Fail(v["scale"], key + ".scale", fmt::format("must be linear or log, got '{}'", scale));
-      variable.log_scale = scale == "log";
-      p.Note(path + ".scaling", v["scale"]);
-      if (variable.log_scale && !(variable.lower > 0))
-        p.Fail(v["lower"], key + ".lower", "a log-scaled variable needs lower > 0");
+      upper.Fail(fmt::format("must be above lower ({}), got {}: the bounds are in the wrong order",
+                             WithSiUnit(spec, variable.lower), WithSiUnit(spec, variable.upper)));
+    if (const YamlNode* scale = v.Find("scale")) {
+      variable.log_scale = OneOf(*scale, {"linear", "log"}) == "log";
+      note(path + ".scaling", scale);
+      if (variable.log_scale && !(variable.lower > 0)) lower.Fail("a log-scaled variable needs lower > 0");
     }
-    if (v["initial"]) {
-      variable.initial = p.ModelValue(spec, v["initial"], key + ".initial");
-      p.Note(path + ".initial", v["initial"]);
+    const YamlNode* initial = v.Find("initial");
+    if (initial) {
+      variable.initial = ModelValue(spec, *initial);
+      note(path + ".initial", initial);
     } else {
       const KeyValue value = spec.get(base);
       if (!value)
-        p.Fail(v, key + ".initial", fmt::format("'{}' is derived in the model: give an initial value", spec.key));
+        Fail(v.where, v.key + ".initial", fmt::format("'{}' is derived in the model: give an initial value", spec.key));
       variable.initial = *value;
     }
     if (variable.initial < variable.lower || variable.initial > variable.upper)
-      p.Fail(v["initial"] ? v["initial"] : v, key + ".initial",
-             fmt::format("{} is outside the bounds [{}, {}] ({})", FormatNumber(variable.initial),
-                         FormatNumber(variable.lower), FormatNumber(variable.upper), spec.key));
+      Fail(initial ? initial->where : v.where, v.key + ".initial",
+           fmt::format("must be within [lower, upper] = [{}, {}], got {}", WithSiUnit(spec, variable.lower),
+                       WithSiUnit(spec, variable.upper), WithSiUnit(spec, variable.initial)));
     d.variables.push_back(variable);
   }
 
   // objective
-  const YAML::Node objective = node["objective"];
-  if (!objective) p.Fail(section_at, "optimize.objective", "missing: {terms: [{metric, weight}], aggregate}");
-  p.CheckKeys(objective, "optimize.objective", {"terms", "aggregate", "metric"});
-  p.Note("objective", objective);
-  if (objective["metric"]) {
+  const YamlNode& objective = section.Get("objective");
+  CheckKeys(objective, {"terms", "aggregate", "metric"});
+  note("objective", &objective);
+  if (const YamlNode* metric = objective.Find("metric")) {
     OptimizeTermDef term;
-    term.metric = p.Text(objective["metric"], "optimize.objective.metric");
-    p.Note("objective.terms[0].metric", objective["metric"]);
+    term.metric = Text(*metric);
+    note("objective.terms[0].metric", metric);
     d.terms.push_back(term);
   }
-  if (const YAML::Node terms = objective["terms"]) {
-    if (!terms.IsSequence()) p.Fail(terms, "optimize.objective.terms", "expected a list of {metric, weight}");
-    for (std::size_t i = 0; i < terms.size(); ++i) {
-      const std::string key = fmt::format("optimize.objective.terms[{}]", i);
+  if (const YamlNode* terms = objective.Find("terms")) {
+    if (!terms->IsSequence()) terms->Fail(fmt::format("expected a list of {{metric, weight}}; got {}", Describe(*terms)));
+    for (const YamlNode& t : terms->children) {
       const std::string path = fmt::format("objective.terms[{}]", d.terms.size());
-      const YAML::Node t = terms[i];
-      p.CheckKeys(t, key, {"metric", "weight", "reference"});
-      p.Note(path, t);
-      if (!t["metric"]) p.Fail(t, key, "needs 'metric'");
+      CheckKeys(t, {"metric", "weight", "reference"}, {"metric"});
+      note(path, &t);
       OptimizeTermDef term;
-      term.metric = p.Text(t["metric"], key + ".metric");
-      p.Note(path + ".metric", t["metric"]);
-      if (t["weight"]) term.weight = p.Quantity(t["weight"], key + ".weight", Dimension::kDimensionless);
-      p.Note(path + ".weight", t["weight"]);
-      if (t["reference"]) term.reference = p.Quantity(t["reference"], key + ".reference", std::nullopt);
-      p.Note(path + ".reference", t["reference"]);
+      term.metric = Text(t.Get("metric"));
+      note(path + ".metric", &t.Get("metric"));
+      if (const YamlNode* weight = t.Find("weight")) {
+        term.weight = Quantity(*weight, Dimension::kDimensionless);
+        note(path + ".weight", weight);
+      }
+      if (const YamlNode* reference = t.Find("reference")) {
+        term.reference = Quantity(*reference, std::nullopt);
+        note(path + ".reference", reference);
+      }
       d.terms.push_back(term);
     }
   }
-  if (d.terms.empty()) p.Fail(p.At(objective), "optimize.objective", "needs at least one term");
-  if (objective["aggregate"]) {
-    const std::string aggregate = p.Text(objective["aggregate"], "optimize.objective.aggregate");
-    if (aggregate != "max" && aggregate != "mean")
-      p.Fail(objective["aggregate"], "optimize.objective.aggregate",
-             fmt::format("must be max or mean, got '{}'", aggregate));
-    d.aggregate = aggregate == "mean" ? optim::Aggregation::kMean : optim::Aggregation::kMax;
-  }
+  if (d.terms.empty()) objective.Fail("needs at least one term");
+  if (const YamlNode* aggregate = objective.Find("aggregate"))
+    d.aggregate = OneOf(*aggregate, AggregationNames({optim::Aggregation::kMax, optim::Aggregation::kMean})) == "mean"
+                      ? optim::Aggregation::kMean
+                      : optim::Aggregation::kMax;
 
   // constraints
-  if (const YAML::Node constraints = node["constraints"]) {
-    if (!constraints.IsSequence())
-      p.Fail(constraints, "optimize.constraints", "expected a list of {metric, max | min, aggregate}");
-    for (std::size_t i = 0; i < constraints.size(); ++i) {
-      const std::string key = fmt::format("optimize.constraints[{}]", i);
+  if (const YamlNode* constraints = section.Find("constraints")) {
+    if (!constraints->IsSequence())
+      constraints->Fail(
+          fmt::format("expected a list of {{metric, max | min, aggregate}}; got {}", Describe(*constraints)));
+    for (std::size_t i = 0; i < constraints->size(); ++i) {
       const std::string path = fmt::format("constraints[{}]", i);
-      const YAML::Node c = constraints[i];
-      p.CheckKeys(c, key, {"metric", "max", "min", "aggregate"});
-      p.Note(path, c);
-      if (!c["metric"]) p.Fail(c, key, "needs 'metric'");
-      if (bool(c["max"]) == bool(c["min"])) p.Fail(c, key, "needs one of 'max' (<= limit) or 'min' (>= limit)");
+      const YamlNode& c = (*constraints)[i];
+      CheckKeys(c, {"metric", "max", "min", "aggregate"}, {"metric"});
+      note(path, &c);
+      const YamlNode* max = c.Find("max");
+      const YamlNode* min = c.Find("min");
+      if (bool(max) == bool(min)) c.Fail("needs one of 'max' (<= limit) or 'min' (>= limit)");
       OptimizeConstraintDef constraint;
-      constraint.metric = p.Text(c["metric"], key + ".metric");
-      p.Note(path + ".metric", c["metric"]);
-      constraint.at_most = bool(c["max"]);
-      const YAML::Node limit = c["max"] ? c["max"] : c["min"];
-      constraint.limit = p.Quantity(limit, key + (constraint.at_most ? ".max" : ".min"), std::nullopt);
-      p.Note(path + ".limit", limit);
-      if (c["aggregate"]) {
-        const std::string aggregate = p.Text(c["aggregate"], key + ".aggregate");
+      constraint.metric = Text(c.Get("metric"));
+      note(path + ".metric", &c.Get("metric"));
+      constraint.at_most = bool(max);
+      const YamlNode& limit = max ? *max : *min;
+      constraint.limit = Quantity(limit, std::nullopt);
+      note(path + ".limit", &limit);
+      if (const YamlNode* aggregate = c.Find("aggregate")) {
+        const std::string name = OneOf(
+            *aggregate,
+            AggregationNames({optim::Aggregation::kMax, optim::Aggregation::kMean, optim::Aggregation::kMin}));
         for (const optim::Aggregation a : {optim::Aggregation::kMax, optim::Aggregation::kMean, optim::Aggregation::kMin})
-          if (aggregate == optim::AggregationName(a)) constraint.aggregate = a;
-        if (!constraint.aggregate)
-          p.Fail(c["aggregate"], key + ".aggregate", fmt::format("must be max, mean or min, got '{}'", aggregate));
+          if (name == optim::AggregationName(a)) constraint.aggregate = a;
       }
       d.constraints.push_back(constraint);
     }
   }
 
   // optimizer
-  if (const YAML::Node o = node["optimizer"]) {
-    p.CheckKeys(o, "optimize.optimizer",
-                {"algorithm", "local_algorithm", "max_evaluations", "max_time", "xtol_rel", "ftol_rel",
-                 "initial_step", "feasibility_tolerance"});
-    p.Note("optimizer", o);
+  if (const YamlNode* o = section.Find("optimizer")) {
+    CheckKeys(*o, {"algorithm", "local_algorithm", "max_evaluations", "max_time", "xtol_rel", "ftol_rel",
+                   "initial_step", "feasibility_tolerance"});
+    note("optimizer", o);
     for (const char* name : {"algorithm", "local_algorithm"}) {
-      if (!o[name]) continue;
-      const std::string key = std::string("optimize.optimizer.") + name;
-      std::string text = p.Text(o[name], key);
-      const auto algorithm = optim::AlgorithmFromName(text);
+      const YamlNode* node = o->Find(name);
+      if (!node) continue;
+      const auto algorithm = optim::AlgorithmFromName(Text(*node));  // any case
       if (!algorithm) {
-        std::string list;
-        for (const optim::Algorithm a : optim::AllAlgorithms())
-          list += (list.empty() ? "" : ", ") + std::string(optim::AlgorithmName(a));
-        p.Fail(o[name], key, fmt::format("unknown algorithm '{}'; one of {}", text, list));
+        std::vector<std::string> names;
+        for (const optim::Algorithm a : optim::AllAlgorithms()) names.push_back(optim::AlgorithmName(a));
+        node->Fail(NotOneOfMessage(node->text, names));
       }
       (std::string(name) == "algorithm" ? d.algorithm : d.local_algorithm) = *algorithm;
     }
-    if (o["max_evaluations"]) {
-      const double n = p.Quantity(o["max_evaluations"], "optimize.optimizer.max_evaluations", Dimension::kDimensionless);
-      if (!(n >= 1) || n != std::floor(n) || n > 1e7)
-        p.Fail(o["max_evaluations"], "optimize.optimizer.max_evaluations", "must be a whole number >= 1");
-      d.max_evaluations = static_cast<int>(n);
-    }
-    auto number = [&](const char* name, double* out, std::optional<Dimension> dimension) {
-      if (!o[name]) return;
-      const std::string key = std::string("optimize.optimizer.") + name;
-      *out = p.Quantity(o[name], key, dimension);
-      if (!(*out >= 0)) p.Fail(o[name], key, "must be >= 0");
+    if (const YamlNode* n = o->Find("max_evaluations")) d.max_evaluations = static_cast<int>(Integer(*n, 1, 10000000));
+    auto number = [&](const char* name, double* out, Dimension dimension) {
+      if (const YamlNode* node = o->Find(name)) *out = Quantity(*node, dimension, NonNegative());
     };
     number("max_time", &d.max_time_s, Dimension::kTime);
     number("xtol_rel", &d.xtol_rel, Dimension::kDimensionless);
@@ -313,14 +227,14 @@ OptimizeDefinition ParseOptimizeSection(const YAML::Node& node, const std::strin
     number("initial_step", &d.initial_step, Dimension::kDimensionless);
     number("feasibility_tolerance", &d.feasibility_tolerance, Dimension::kDimensionless);
   }
-  const std::string optimizer_at = Locate(p.where, "optimizer", section_at);
   std::string why;
-  if (!OptimizerOptionsOf(d, 0).IsValid(&why)) p.Fail(optimizer_at, "optimize.optimizer", why);
+  if (!OptimizerOptionsOf(d, 0).IsValid(&why))
+    Fail(Locate(where, "optimizer", section_at), "optimize.optimizer", why);
 
   // the rest: the library's rules (metric names, ...), located
   const optim::DesignProblem problem = BuildDesignProblem(d, base);
   if (const auto issue = optim::FindProblem(problem))
-    p.Fail(Locate(p.where, issue->key, section_at), "optimize." + issue->key, issue->message);
+    Fail(Locate(where, issue->key, section_at), "optimize." + issue->key, issue->message);
   return d;
 }
 

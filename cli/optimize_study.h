@@ -5,21 +5,21 @@
 #define TDB_CLI_OPTIMIZE_STUDY_H_
 
 #include <string>
+#include <vector>
 
+#include "cli/yaml_reader.h"
 #include "study/study.h"
-
-namespace YAML {
-class Node;
-}
 
 namespace tdb::cli {
 
 using namespace ::tdb::study;
 
-// Parses and validates the optimize section (`node`, at `line`:`column` of `source`) against the study's
+// The keys of the optimize section.
+const std::vector<std::string>& OptimizeSectionKeys();
+
+// Reads and validates the optimize section (`section`, with --set overrides applied) against the study's
 // model: located InputError (`FILE:LINE:COL: KEY: what is wrong`) on the first problem.
-OptimizeDefinition ParseOptimizeSection(const YAML::Node& node, const std::string& source, int line, int column,
-                                        const StudyParameters& base);
+OptimizeDefinition ParseOptimizeSection(const YamlNode& section, const StudyParameters& base);
 
 // The optimize section as YAML, every value in SI (for the effective study), or the commented example of
 // `tdb init --kind optimize` (`example`).

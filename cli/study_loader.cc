@@ -1,12 +1,12 @@
 #include "cli/study_loader.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -15,8 +15,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include "cli/calibrate_section.h"
-#include "cli/optimize_study.h"
 #include "cli/embedded_study.h"
+#include "cli/optimize_study.h"
+#include "cli/yaml_reader.h"
 #include "study/units.h"
 
 namespace tdb::cli {
@@ -26,37 +27,17 @@ namespace {
 
 const char* const kStudyKeys[] = {"study.name", "study.kind", "study.description"};
 
-struct KindInfo {
-  StudyKind kind;
-  const char* name;
-  const char* arrives_with;  // the issue that brings it; empty when available
-};
-const KindInfo kKinds[] = {
-    {StudyKind::kSimulate, "simulate", ""},
-    {StudyKind::kSweep, "sweep", ""},
-    {StudyKind::kOptimize, "optimize", ""},
-    {StudyKind::kCalibrate, "calibrate", ""},
-};
-
 // the top-level sections in the order a study lists them (for messages)
 const char* const kTopLevelSections[] = {"study",   "rotor",       "tdb",        "contact", "materials", "thermal",
                                          "environment", "simulation", "sweep", "optimize", "calibrate"};
 
+// the sections of the kinds, read as YAML trees (the model sections are read key by key)
+const std::vector<std::string> kSweepKeys = {"parameters", "limit_speed_tolerance", "spectrum_max_frequency"};
+
+bool IsKindSection(std::string_view top) { return top == "sweep" || top == "optimize" || top == "calibrate"; }
+
 bool IsStudyKey(std::string_view key) {
   return std::find(std::begin(kStudyKeys), std::end(kStudyKeys), key) != std::end(kStudyKeys);
-}
-
-const KindInfo* FindKind(std::string_view name) {
-  for (const KindInfo& info : kKinds)
-    if (name == info.name) return &info;
-  return nullptr;
-}
-
-// a section that belongs to a kind other than simulate (its keys arrive with that kind's issue)
-const KindInfo* KindOfSection(std::string_view key) {
-  const std::string_view top = key.substr(0, key.find('.'));
-  const KindInfo* info = FindKind(top);
-  return info && info->kind != StudyKind::kSimulate ? info : nullptr;
 }
 
 bool IsLeaf(std::string_view key) { return FindKey(key) != nullptr || IsStudyKey(key); }
@@ -93,64 +74,6 @@ std::string_view Parent(std::string_view key) {
   return dot == std::string_view::npos ? std::string_view() : key.substr(0, dot);
 }
 
-// optimal string alignment distance: edits, with a swap of two neighbours counted as one ("clearnace")
-std::size_t EditDistance(std::string_view a, std::string_view b) {
-  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
-  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  }
-  return d[a.size()][b.size()];
-}
-
-// how many edits still count as a misspelling of a word this long
-std::size_t Tolerance(std::size_t length) { return std::clamp<std::size_t>(length / 4, 1, 3); }
-
-// ---- locations and messages
-
-struct Location {
-  std::string source;
-  int line = 1;  // 1-based
-  int column = 1;
-  std::string set_text;  // a --set override: its "KEY=VALUE"
-
-  bool from_set() const { return !set_text.empty(); }
-  std::string Prefix() const {
-    return from_set() ? "--set " + set_text : fmt::format("{}:{}:{}", source, line, column);
-  }
-  std::string LineColumn() const { return fmt::format("{}:{}", line, column); }
-};
-
-Location At(const std::string& source, const YAML::Mark& mark) {
-  Location location;
-  location.source = source;
-  // yaml-cpp marks are 0-based; a node without a position has -1
-  if (mark.line >= 0) {
-    location.line = mark.line + 1;
-    location.column = mark.column + 1;
-  }
-  return location;
-}
-
-[[noreturn]] void Fail(const Location& where, std::string_view key, std::string_view message) {
-  throw InputError(fmt::format("{}: {}: {}", where.Prefix(), key, message));
-}
-
-std::string Join(const std::vector<std::string>& items, std::string_view separator = ", ") {
-  std::string joined;
-  for (const std::string& item : items) {
-    if (!joined.empty()) joined += separator;
-    joined += item;
-  }
-  return joined;
-}
-
 // the direct children of a section, e.g. "bore_diameter, ..., balls.*, support.*" for "tdb"
 std::string ChildrenOf(std::string_view section) {
   std::vector<std::string> children;
@@ -167,7 +90,8 @@ std::string ChildrenOf(std::string_view section) {
   return Join(children);
 }
 
-std::string UnknownKeyMessage(const std::string& key) {
+// an unknown key of the model sections: a suggestion from the key registry, or what the nearest section has
+std::string UnknownModelKeyMessage(const std::string& key) {
   const std::string suggestion = SuggestKey(key);
   if (!suggestion.empty()) return fmt::format("unknown key; did you mean '{}'?", suggestion);
   // the nearest known section above the key lists what may go there
@@ -181,186 +105,122 @@ std::string UnknownKeyMessage(const std::string& key) {
                      section, ChildrenOf(section));
 }
 
-// ---- the entries of a study: one per key set in the file or by --set
+// ---- the entries of a study: one per model or study key set in the file or by --set
 
-enum class Shape { kScalar, kNull, kMap, kSequence };
-
-std::string DescribeShape(Shape shape, const std::string& text) {
-  switch (shape) {
-    case Shape::kScalar: return fmt::format("'{}'", text);
-    case Shape::kNull: return "nothing";
-    case Shape::kMap: return "a map";
-    case Shape::kSequence: return "a list";
-  }
-  return "?";
-}
-
-struct Entry {
-  std::string key;
+struct Entry : KeyReading {
   Location key_location;
-  Location value_location;
-  Shape shape = Shape::kNull;
-  std::string text;         // the scalar as written
   bool is_section = false;  // a known section given something other than a map
-  // filled by the passes
-  const KeySpec* spec = nullptr;  // nullptr for study.*
-  std::optional<NumberWithUnit> number;
-  const Unit* unit = nullptr;
-  KeyValue value;  // SI
-  YAML::Node node;  // a --set value as YAML read it (the sweep section takes lists and maps)
 };
 
-Shape ShapeOf(const YAML::Node& node) {
-  if (node.IsMap()) return Shape::kMap;
-  if (node.IsSequence()) return Shape::kSequence;
-  if (node.IsScalar()) return Shape::kScalar;
-  return Shape::kNull;
-}
-
-Entry MakeEntry(const std::string& key, const Location& key_location, const YAML::Node& value,
-                const std::string& source) {
+Entry MakeEntry(const YamlNode& node) {
   Entry entry;
-  entry.key = key;
-  entry.key_location = key_location;
-  // an empty value has no position of its own (yaml-cpp puts it after the key's line): point at its key
-  entry.value_location = value.IsNull() || value.Mark().line < 0 ? key_location : At(source, value.Mark());
-  entry.shape = ShapeOf(value);
-  if (entry.shape == Shape::kScalar) entry.text = value.Scalar();
+  entry.key = node.key;
+  entry.key_location = node.key_where;
+  entry.where = node.where;
+  entry.type = node.type;
+  entry.text = node.text;
   return entry;
 }
-
-struct KindSection {
-  std::string key;
-  Location location;
-  const KindInfo* kind;
-};
-
-// One key of the sweep section, as the file or a --set wrote it (checked by the sweep passes below).
-struct SweepItem {
-  std::string name;  // below "sweep.", e.g. "parameters"
-  Location key_location;
-  Location value_location;
-  YAML::Node value;
-  std::string Key() const { return "sweep." + name; }
-};
 
 // All that the passes collect from the file and the overrides.
 struct Collected {
   std::vector<Entry> entries;  // file entries in document order, then --set entries in command-line order
-  std::map<std::string, Location> sections;  // where each section of the file starts
-  std::vector<KindSection> kind_sections;
-  std::vector<SweepItem> sweep_items;      // file items in document order, then --set items
-  std::optional<Location> sweep_section;  // where the sweep section starts
-  YAML::Node optimize_node;                  // the optimize section (cli/optimize_study.cc parses it)
-  std::optional<Location> optimize_section;  // where it starts
-  YAML::Node calibrate_node;                  // the calibrate section (cli/calibrate_run.cc parses it)
-  std::optional<Location> calibrate_section;  // where it starts
+  std::map<std::string, Location> sections;  // where each model section of the file starts
+  // the sweep section as one map: the entries of `sweep: {...}` and the dotted keys (`sweep.parameters: ...`)
+  // in document order; its key_where is where the first of them is written
+  std::optional<YamlNode> sweep;
+  std::optional<YamlNode> optimize;   // the optimize section (cli/optimize_study.cc reads it)
+  std::optional<YamlNode> calibrate;  // the calibrate section (cli/calibrate_section.cc reads it)
 };
 
-const char* const kSweepKeys[] = {"parameters", "limit_speed_tolerance", "spectrum_max_frequency"};
-
-SweepItem MakeSweepItem(const std::string& name, const Location& key_location, const YAML::Node& value,
-                        const std::string& source) {
-  SweepItem item{name, key_location, key_location, value};
-  if (!value.IsNull() && value.Mark().line >= 0) item.value_location = At(source, value.Mark());
-  return item;
+YamlNode EmptySweepSection(const Location& where) {
+  YamlNode sweep;
+  sweep.type = YamlNode::Type::kMap;
+  sweep.name = sweep.key = "sweep";
+  sweep.where = sweep.key_where = where;
+  return sweep;
 }
 
-// the sweep section, nested ("sweep: {parameters: ...}") or dotted ("sweep.parameters: ..."): kept as YAML,
-// as its parameters are lists of maps
-void CollectSweep(const std::string& key, const Location& key_location, const YAML::Node& value,
-                  const std::string& source, Collected* out) {
-  if (!out->sweep_section) out->sweep_section = key_location;
-  if (key != "sweep") {
-    out->sweep_items.push_back(MakeSweepItem(key.substr(std::string("sweep.").size()), key_location, value, source));
+// the sweep section, nested ("sweep: {parameters: ...}") or dotted ("sweep.parameters: ...")
+void CollectSweep(const YamlNode& node, Collected* out) {
+  if (!out->sweep) out->sweep = EmptySweepSection(node.key_where);
+  if (node.key != "sweep") {
+    YamlNode item = node;
+    item.name = node.key.substr(std::string("sweep.").size());
+    out->sweep->children.push_back(std::move(item));
     return;
   }
-  if (value.IsNull()) return;
-  if (!value.IsMap()) {
-    std::vector<std::string> keys(std::begin(kSweepKeys), std::end(kSweepKeys));
-    Fail(MakeSweepItem(key, key_location, value, source).value_location, key,
-         fmt::format("is a section: expected its keys beneath it ({}), got {}", Join(keys),
-                     DescribeShape(ShapeOf(value), value.IsScalar() ? value.Scalar() : "")));
-  }
-  for (auto it = value.begin(); it != value.end(); ++it) {
-    const Location child_location = At(source, it->first.Mark());
-    if (!it->first.IsScalar()) Fail(child_location, key, "a key must be a plain name, got a map or list");
-    out->sweep_items.push_back(MakeSweepItem(it->first.Scalar(), child_location, it->second, source));
-  }
+  if (node.IsNull()) return;
+  if (!node.IsMap())
+    node.Fail(fmt::format("is a section: expected its keys beneath it ({}), got {}", Join(kSweepKeys), Describe(node)));
+  for (const YamlNode& item : node.children) out->sweep->children.push_back(item);
 }
 
-void Flatten(const YAML::Node& map, const std::string& prefix, const std::string& source, Collected* out) {
-  for (auto it = map.begin(); it != map.end(); ++it) {
-    const Location key_location = At(source, it->first.Mark());
-    if (!it->first.IsScalar())
-      Fail(key_location, prefix.empty() ? "study file" : prefix, "a key must be a plain name, got a map or list");
-    const std::string name = it->first.Scalar();
-    const std::string key = prefix.empty() ? name : prefix + "." + name;
+void Flatten(const YamlNode& map, Collected* out) {
+  for (const YamlNode& node : map.children) {
+    const std::string& key = node.key;
     if (key == "sweep" || key.rfind("sweep.", 0) == 0) {
-      CollectSweep(key, key_location, it->second, source, out);
+      CollectSweep(node, out);
       continue;
     }
     if (key == "optimize" || key.rfind("optimize.", 0) == 0) {
-      if (key != "optimize") Fail(key_location, key, "write the optimize section nested (optimize: {...})");
-      out->optimize_section = key_location;
-      out->optimize_node = it->second;
+      if (key != "optimize") Fail(node.key_where, key, "write the optimize section nested (optimize: {...})");
+      out->optimize = node;
       continue;
     }
     if (key == "calibrate" || key.rfind("calibrate.", 0) == 0) {
-      if (key != "calibrate") Fail(key_location, key, "write the calibrate section nested (calibrate: {...})");
-      out->calibrate_section = key_location;
-      out->calibrate_node = it->second;
-      continue;
-    }
-    if (const KindInfo* kind = KindOfSection(key)) {
-      // its contents arrive with that kind's issue: not checked here
-      out->kind_sections.push_back({key, key_location, kind});
+      if (key != "calibrate") Fail(node.key_where, key, "write the calibrate section nested (calibrate: {...})");
+      out->calibrate = node;
       continue;
     }
     if (IsLeaf(key)) {
-      out->entries.push_back(MakeEntry(key, key_location, it->second, source));
+      out->entries.push_back(MakeEntry(node));
       continue;
     }
     if (IsGroup(key)) {
-      out->sections.emplace(key, key_location);
-      if (it->second.IsMap()) {
-        Flatten(it->second, key, source, out);
-      } else if (!it->second.IsNull()) {  // an empty section is fine
-        Entry entry = MakeEntry(key, key_location, it->second, source);
+      out->sections.emplace(key, node.key_where);
+      if (node.IsMap()) {
+        Flatten(node, out);
+      } else if (!node.IsNull()) {  // an empty section is fine
+        Entry entry = MakeEntry(node);
         entry.is_section = true;
         out->entries.push_back(std::move(entry));
       }
       continue;
     }
-    Fail(key_location, key, UnknownKeyMessage(key));
+    Fail(node.key_where, key, UnknownModelKeyMessage(key));
   }
 }
 
-std::string Trim(std::string_view text) {
-  auto is_space = [](char c) { return c == ' ' || c == '\t'; };
-  while (!text.empty() && is_space(text.front())) text.remove_prefix(1);
-  while (!text.empty() && is_space(text.back())) text.remove_suffix(1);
-  return std::string(text);
-}
+// ---- --set
 
-// --set KEY=VALUE: the value is a YAML scalar (so `0.3 mm`, `true`, `palmgren`, `"0.3 mm"` all work)
-Entry ParseOverride(const std::string& text) {
+// One --set KEY=VALUE: a model or study key (an entry, as if the file ended with it), or a key of the sweep,
+// optimize or calibrate section (applied to that section's tree).
+struct Override {
+  Entry entry;
+  bool in_section = false;
+  std::vector<KeyStep> steps;  // in_section: the key, its section first
+  YamlNode value;              // in_section
+};
+
+// the value is YAML (so `0.3 mm`, `true`, `palmgren`, `"0.3 mm"`, `[1, 2]` all work)
+Override ParseOverride(const std::string& text, const std::string& source) {
   const std::size_t equals = text.find('=');
   const std::string key = Trim(text.substr(0, std::min(equals, text.size())));
   if (equals == std::string::npos || key.empty())
     throw InputError(fmt::format("--set {}: expected KEY=VALUE, e.g. --set tdb.radial_clearance=\"0.3 mm\"", text));
   const std::string value_text = text.substr(equals + 1);
-  Location location;
-  location.set_text = text;
-  Entry entry;
+  const Location location = SetLocation(source, text);
+  Override result;
+  Entry& entry = result.entry;
   entry.key = key;
   entry.key_location = location;
-  entry.value_location = location;
+  entry.where = location;
   if (key == "study.name" || key == "study.description") {
     // free text: taken as written, not as YAML
-    entry.shape = Shape::kScalar;
+    entry.type = YamlNode::Type::kScalar;
     entry.text = value_text;
-    return entry;
+    return result;
   }
   YAML::Node value;
   try {
@@ -368,159 +228,64 @@ Entry ParseOverride(const std::string& text) {
   } catch (const YAML::Exception& error) {
     Fail(location, key, fmt::format("cannot read the value: {}", error.msg));
   }
-  entry.shape = ShapeOf(value);
-  if (entry.shape == Shape::kScalar) entry.text = value.Scalar();
-  entry.node = value;
-  return entry;
+  if (IsKindSection(key.substr(0, key.find_first_of(".[")))) {
+    result.in_section = true;
+    result.steps = SplitKey(key, location);
+    result.value = ReadSetValue(value, JoinKey("", result.steps), location);
+    return result;
+  }
+  const YamlNode node = ReadSetValue(value, key, location);
+  entry.type = node.type;
+  entry.text = node.text;
+  return result;
 }
 
 void CheckOverrideKey(const Entry& entry) {
-  if (entry.key == "calibrate" || entry.key.rfind("calibrate.", 0) == 0)
-    Fail(entry.key_location, entry.key, "the calibrate section cannot be set with --set: edit the study file");
-  if (entry.key == "optimize" || entry.key.rfind("optimize.", 0) == 0)
-    Fail(entry.key_location, entry.key, "the optimize section cannot be set with --set: edit the study file");
-  if (const KindInfo* kind = KindOfSection(entry.key))
-    Fail(entry.key_location, entry.key,
-         fmt::format("the {} section is not available in this version of tdb (it arrives with {})", kind->name,
-                     kind->arrives_with));
   if (IsLeaf(entry.key)) return;
   if (IsGroup(entry.key)) {
     const std::string children = ChildrenOf(entry.key);
     Fail(entry.key_location, entry.key,
          fmt::format("is a section, not a key; set one of its keys: {}", children));
   }
-  Fail(entry.key_location, entry.key, UnknownKeyMessage(entry.key));
+  Fail(entry.key_location, entry.key, UnknownModelKeyMessage(entry.key));
+}
+
+// A --set of a key of the sweep, optimize or calibrate section: the value replaces what the file has there (a
+// section the file does not have starts empty).
+void ApplySectionOverride(const Override& set, Collected* collected) {
+  const Location& where = set.entry.key_location;
+  const std::string& top = set.steps.front().name;
+  std::optional<YamlNode>& section = top == "sweep" ? collected->sweep : top == "optimize" ? collected->optimize
+                                                                                          : collected->calibrate;
+  if (set.steps.size() == 1) {
+    const std::vector<std::string>& keys = top == "sweep"      ? kSweepKeys
+                                           : top == "optimize" ? OptimizeSectionKeys()
+                                                               : CalibrateSectionKeys();
+    Fail(where, set.entry.key, fmt::format("is a section, not a key; set one of its keys: {}", Join(keys)));
+  }
+  if (!section) {
+    section = top == "sweep" ? EmptySweepSection(where) : YamlNode{};
+    section->name = section->key = top;
+    section->where = section->key_where = where;
+  }
+  ApplyOverride(*section, std::vector<KeyStep>(set.steps.begin() + 1, set.steps.end()), set.value, where);
 }
 
 // ---- the type pass
 
-std::string Lower(std::string_view text) {
-  std::string lower(text);
-  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return lower;
-}
-
-// YAML 1.1 booleans, as yaml-cpp reads them
-std::optional<bool> ParseBool(std::string_view text) {
-  const std::string lower = Lower(text);
-  if (lower == "true" || lower == "yes" || lower == "on") return true;
-  if (lower == "false" || lower == "no" || lower == "off") return false;
-  return std::nullopt;
-}
-
-std::string ExpectedNumber(const KeySpec& spec) {
-  std::string expected;
-  if (spec.kind == ValueKind::kInteger) {
-    expected = "an integer";
-  } else if (spec.dimension == Dimension::kDimensionless) {
-    expected = "a number";
-  } else {
-    expected = fmt::format("a number in {} or a string '<number> <unit>' ({})", spec.SiUnit(),
-                           JoinedUnitNamesFor(spec.dimension));
-  }
-  if (spec.kind == ValueKind::kDerivedNumber) expected += ", or 'derived'";
-  return expected;
-}
-
-void CheckModelType(Entry& entry) {
-  const KeySpec& spec = *entry.spec;
-  if (spec.kind == ValueKind::kBool) {
-    const std::optional<bool> value = entry.shape == Shape::kScalar ? ParseBool(entry.text) : std::nullopt;
-    if (!value) Fail(entry.value_location, entry.key,
-                     fmt::format("expected true or false, got {}", DescribeShape(entry.shape, entry.text)));
-    entry.value = *value ? 1.0 : 0.0;
-    return;
-  }
-  if (spec.kind == ValueKind::kEnum) {
-    const std::string allowed = Join(spec.enum_names, ", ");
-    if (entry.shape != Shape::kScalar)
-      Fail(entry.value_location, entry.key,
-           fmt::format("expected one of {}; got {}", allowed, DescribeShape(entry.shape, entry.text)));
-    for (std::size_t i = 0; i < spec.enum_names.size(); ++i) {
-      if (spec.enum_names[i] == entry.text) {
-        entry.value = static_cast<double>(i);
-        return;
-      }
-    }
-    if (ParseNumber(entry.text))
-      Fail(entry.value_location, entry.key, fmt::format("expected one of {}; got the number {}", allowed, entry.text));
-    std::string hint;
-    for (const std::string& name : spec.enum_names)
-      if (EditDistance(entry.text, name) <= Tolerance(name.size())) hint = fmt::format("; did you mean '{}'?", name);
-    Fail(entry.value_location, entry.key, fmt::format("must be one of {}; got '{}'{}", allowed, entry.text, hint));
-  }
-  // numbers
-  if (entry.shape != Shape::kScalar)
-    Fail(entry.value_location, entry.key,
-         fmt::format("expected {}; got {}", ExpectedNumber(spec), DescribeShape(entry.shape, entry.text)));
-  if (spec.kind == ValueKind::kDerivedNumber && entry.text == "derived") {
-    entry.value = std::nullopt;
-    return;
-  }
-  if (ParseBool(entry.text))
-    Fail(entry.value_location, entry.key,
-         fmt::format("expected {}; got the boolean '{}'", ExpectedNumber(spec), entry.text));
-  entry.number = SplitNumberAndUnit(entry.text);
-  if (!entry.number)
-    Fail(entry.value_location, entry.key, fmt::format("expected {}; got '{}'", ExpectedNumber(spec), entry.text));
-  if (spec.kind == ValueKind::kInteger && entry.number->number != std::floor(entry.number->number))
-    Fail(entry.value_location, entry.key, fmt::format("must be an integer, got {}", entry.text));
-}
-
 void CheckStudyType(const Entry& entry) {
-  if (entry.shape != Shape::kScalar)
-    Fail(entry.value_location, entry.key,
+  if (entry.type != YamlNode::Type::kScalar)
+    Fail(entry.where, entry.key,
          fmt::format("expected {}; got {}", entry.key == "study.kind" ? "a kind" : "a string",
-                     DescribeShape(entry.shape, entry.text)));
-  if (entry.key == "study.kind" && !FindKind(entry.text)) {
+                     Describe(entry.type, entry.text)));
+  if (entry.key == "study.kind" && !ParseStudyKind(entry.text)) {
     std::vector<std::string> names;
-    for (const KindInfo& info : kKinds) names.push_back(info.name);
-    Fail(entry.value_location, entry.key, fmt::format("must be one of {}; got '{}'", Join(names), entry.text));
+    for (const StudyKind kind : AllStudyKinds()) names.push_back(StudyKindName(kind));
+    Fail(entry.where, entry.key, fmt::format("must be one of {}; got '{}'", Join(names), entry.text));
   }
-}
-
-// ---- the unit pass
-
-void CheckUnit(Entry& entry) {
-  const KeySpec& spec = *entry.spec;
-  if (!entry.number) return;  // not a number kind, or 'derived'
-  const std::string& unit_name = entry.number->unit;
-  if (unit_name.empty()) {
-    entry.value = entry.number->number;  // a bare number is SI
-    return;
-  }
-  if (spec.dimension == Dimension::kDimensionless)
-    Fail(entry.value_location, entry.key,
-         fmt::format("is a plain number: write it without a unit (got unit '{}')", unit_name));
-  const std::string allowed = JoinedUnitNamesFor(spec.dimension);
-  entry.unit = FindUnit(unit_name);
-  if (!entry.unit)
-    Fail(entry.value_location, entry.key,
-         fmt::format("unknown unit '{}'; {} is {}: use {} (or a bare number in {})", unit_name, entry.key,
-                     DimensionDescription(spec.dimension), allowed, spec.SiUnit()));
-  const std::vector<std::string_view> names = UnitNamesFor(spec.dimension);
-  if (std::find(names.begin(), names.end(), entry.unit->name) == names.end())
-    Fail(entry.value_location, entry.key,
-         fmt::format("unit '{}' is for {}, but {} is {}: use {}", unit_name,
-                     DimensionDescription(entry.unit->dimension), entry.key, DimensionDescription(spec.dimension),
-                     allowed));
-  entry.value = ToSi(*entry.unit, entry.number->number_text);
-  if (!entry.value)
-    Fail(entry.value_location, entry.key, fmt::format("'{}' is beyond the range of a number", Trim(entry.text)));
 }
 
 // ---- the range pass
-
-void CheckRange(const Entry& entry) {
-  const KeySpec& spec = *entry.spec;
-  if (!entry.value || spec.kind == ValueKind::kBool || spec.kind == ValueKind::kEnum) return;
-  const double value = *entry.value;
-  if (spec.range.Contains(value)) return;
-  std::string got = FormatNumber(value);
-  if (!spec.SiUnit().empty()) got += " " + std::string(spec.SiUnit());
-  if (entry.unit && entry.unit->name != spec.SiUnit()) got += fmt::format(" (written as '{}')", Trim(entry.text));
-  Fail(entry.value_location, entry.key, fmt::format("must be {}, got {}", spec.range.Describe(spec.SiUnit()), got));
-}
 
 void CheckStudyName(const Entry& entry) {
   const std::string& name = entry.text;
@@ -529,7 +294,7 @@ void CheckStudyName(const Entry& entry) {
   });
   if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
       name.find('\\') != std::string::npos || control)
-    Fail(entry.value_location, entry.key,
+    Fail(entry.where, entry.key,
          fmt::format("must be usable as a folder name (runs/<name>/): not empty, no '/', got '{}'", name));
 }
 
@@ -546,7 +311,7 @@ const Entry* Decisive(const Collected& collected, std::string_view key) {
 // Points a core problem at the study: at the offending key when it is set, else at a key the rule involves,
 // else at its section, else at the top of the file.
 [[noreturn]] void FailProblem(const Collected& collected, const std::string& source, const ParameterProblem& problem) {
-  if (const Entry* entry = Decisive(collected, problem.key)) Fail(entry->value_location, problem.key, problem.message);
+  if (const Entry* entry = Decisive(collected, problem.key)) Fail(entry->where, problem.key, problem.message);
   std::vector<std::string> related;
   if (const KeySpec* spec = FindKey(problem.key)) related = spec->related;
   for (const KeySpec& spec : ModelKeys())
@@ -555,7 +320,7 @@ const Entry* Decisive(const Collected& collected, std::string_view key) {
       related.push_back(spec.key);
   for (const std::string& key : related)
     if (const Entry* entry = Decisive(collected, key))
-      Fail(entry->value_location, problem.key,
+      Fail(entry->where, problem.key,
            fmt::format("{} (the default; the conflict is with {}, set here)", problem.message, key));
   Location top;
   top.source = source;
@@ -583,7 +348,7 @@ void CheckStiffnessUnits(const Collected& collected, const StudyParameters& para
     const std::string fix = exponent == 1.0   ? "write it in N/m or N/mm"
                             : exponent == 1.5 ? "write it in N/m^1.5 or N/mm^1.5"
                                               : fmt::format("write it as a bare number in N/m^{}", FormatNumber(exponent));
-    Fail(entry->value_location, spec.key,
+    Fail(entry->where, spec.key,
          fmt::format("unit '{}' is for the exponent n = {}, but {} is {}: {}", entry->unit->name,
                      FormatNumber(entry->unit->stiffness_exponent), exponent_key, FormatNumber(exponent), fix));
   }
@@ -591,104 +356,19 @@ void CheckStiffnessUnits(const Collected& collected, const StudyParameters& para
 
 // ---- the sweep section
 
-const char* const kSweepParameterFields[] = {"key", "from", "to", "step", "count", "values"};
+const std::vector<std::string> kSweepParameterFields = {"key", "from", "to", "step", "count", "values"};
 constexpr std::size_t kMaxSweepCases = 10000;
 
 std::string ParameterName(std::size_t index) { return fmt::format("sweep.parameters[{}]", index); }
 
-template <std::size_t N>
-std::string UnknownNameMessage(std::string_view section, std::string_view name, const char* const (&names)[N]) {
-  std::string best;
-  std::size_t best_distance = std::string::npos;
-  for (const char* candidate : names) {
-    const std::size_t distance = EditDistance(name, candidate);
-    if (distance <= Tolerance(std::string_view(candidate).size()) && distance < best_distance)
-      best = candidate, best_distance = distance;
+// The keys pass of the sweep section: known names, none twice, and the fields of each parameter.
+void CheckSweepKeys(const YamlNode& sweep) {
+  CheckKeys(sweep, kSweepKeys);
+  for (const YamlNode& item : sweep.children) {
+    if (item.name != "parameters" || !item.IsSequence()) continue;
+    for (const YamlNode& parameter : item.children)
+      if (parameter.IsMap()) CheckKeys(parameter, kSweepParameterFields);
   }
-  if (!best.empty()) return fmt::format("unknown key; did you mean '{}.{}'?", section, best);
-  return fmt::format("unknown key; the keys of '{}' are: {}", section,
-                     Join(std::vector<std::string>(std::begin(names), std::end(names))));
-}
-
-// where a node inside a sweep item is: a --set item has one location for all of it; an empty value points at
-// its key
-Location NodeLocation(const std::string& source, const SweepItem& item, const YAML::Node& node,
-                      const Location& fallback) {
-  if (item.key_location.from_set()) return item.key_location;
-  if (!node.IsDefined() || node.IsNull() || node.Mark().line < 0) return fallback;
-  return At(source, node.Mark());
-}
-
-std::string DescribeNode(const YAML::Node& node) {
-  return DescribeShape(ShapeOf(node), node.IsScalar() ? node.Scalar() : "");
-}
-
-// The keys pass of the sweep section: known names, none twice (a --set overrides the file), and the fields of
-// each parameter.
-void CheckSweepKeys(const std::string& source, const std::vector<SweepItem>& items) {
-  std::map<std::string, const SweepItem*> seen;
-  for (const SweepItem& item : items) {
-    if (std::find_if(std::begin(kSweepKeys), std::end(kSweepKeys),
-                     [&](const char* name) { return item.name == name; }) == std::end(kSweepKeys))
-      Fail(item.key_location, item.Key(), UnknownNameMessage("sweep", item.name, kSweepKeys));
-    if (!item.key_location.from_set()) {
-      const auto [it, inserted] = seen.emplace(item.name, &item);
-      if (!inserted)
-        Fail(item.key_location, item.Key(),
-             fmt::format("set twice (first at {}); keep one", it->second->key_location.LineColumn()));
-    }
-    if (item.name != "parameters" || !item.value.IsSequence()) continue;
-    for (std::size_t i = 0; i < item.value.size(); ++i) {
-      const YAML::Node parameter = item.value[i];
-      if (!parameter.IsMap()) continue;
-      std::map<std::string, Location> fields;
-      for (auto it = parameter.begin(); it != parameter.end(); ++it) {
-        const Location where = NodeLocation(source, item, it->first, item.value_location);
-        if (!it->first.IsScalar()) Fail(where, ParameterName(i), "a key must be a plain name, got a map or list");
-        const std::string field = it->first.Scalar();
-        const std::string key = ParameterName(i) + "." + field;
-        if (std::find_if(std::begin(kSweepParameterFields), std::end(kSweepParameterFields),
-                         [&](const char* name) { return field == name; }) == std::end(kSweepParameterFields))
-          Fail(where, key, UnknownNameMessage(ParameterName(i), field, kSweepParameterFields));
-        const auto [first, inserted] = fields.emplace(field, where);
-        if (!inserted)
-          Fail(where, key,
-               where.from_set() ? std::string("set twice; keep one")
-                                : fmt::format("set twice (first at {}); keep one", first->second.LineColumn()));
-      }
-    }
-  }
-}
-
-// The value of a scalar read as a value of `spec`: types, then units, then (when `check_range`) the range.
-// `key` names it in messages.
-Entry SweepValueEntry(const KeySpec& spec, const std::string& key, const Location& where, const YAML::Node& node,
-                      bool check_range) {
-  Entry entry;
-  entry.key = key;
-  entry.key_location = where;
-  entry.value_location = where;
-  entry.shape = ShapeOf(node);
-  if (entry.shape == Shape::kScalar) entry.text = node.Scalar();
-  entry.spec = &spec;
-  CheckModelType(entry);
-  CheckUnit(entry);
-  if (check_range) CheckRange(entry);
-  return entry;
-}
-
-// a value of a model key in a sweep: a number, never 'derived'
-double SweepModelValue(const KeySpec& spec, const Location& where, const YAML::Node& node) {
-  const Entry entry = SweepValueEntry(spec, spec.key, where, node, /*check_range=*/true);
-  if (!entry.value)
-    Fail(where, spec.key, fmt::format("a sweep value must be a number; got '{}'", Trim(entry.text)));
-  return *entry.value;
-}
-
-std::string WithSiUnit(const KeySpec& spec, double value) {
-  std::string text = FormatNumber(value);
-  if (!spec.SiUnit().empty()) text += " " + std::string(spec.SiUnit());
-  return text;
 }
 
 // One parameter of the grid with where each of its values was written (for the cross-field messages).
@@ -698,67 +378,32 @@ struct ParsedSweepParameter {
   std::vector<Location> locations;
 };
 
-struct SweepField {
-  Location key_location;
-  Location value_location;
-  YAML::Node node;
-};
-
-ParsedSweepParameter ParseSweepParameter(const std::string& source, const SweepItem& item, std::size_t index,
+ParsedSweepParameter ParseSweepParameter(const YamlNode& node, std::size_t index,
                                          const std::vector<ParsedSweepParameter>& before) {
   const std::string name = ParameterName(index);
-  const YAML::Node node = item.value[index];
-  const Location where = NodeLocation(source, item, node, item.value_location);
+  const Location& where = node.where;
   if (!node.IsMap())
     Fail(where, name,
          fmt::format("expected a map {{key: ..., values: [...]}} or {{key: ..., from: ..., to: ..., count: ...}}; "
                      "got {}",
-                     DescribeNode(node)));
-  std::map<std::string, SweepField> fields;
-  for (auto it = node.begin(); it != node.end(); ++it) {
-    SweepField field;
-    field.key_location = NodeLocation(source, item, it->first, where);
-    field.value_location = NodeLocation(source, item, it->second, field.key_location);
-    field.node = it->second;
-    fields.emplace(it->first.Scalar(), field);
-  }
-  auto field = [&](const char* field_name) -> const SweepField* {
-    const auto it = fields.find(field_name);
-    return it == fields.end() ? nullptr : &it->second;
-  };
+                     Describe(node)));
+  auto field = [&](const char* field_name) { return node.Find(field_name); };
 
   // the key: a numeric model key, not varied twice
-  const SweepField* key = field("key");
+  const YamlNode* key = field("key");
   if (!key)
     Fail(where, name,
          "key is missing: the model key to vary, e.g. {key: rotor.drop_speed, from: 1000 rpm, to: 8000 rpm, "
          "count: 15}");
-  if (!key->node.IsScalar())
-    Fail(key->value_location, name + ".key",
-         fmt::format("expected a model key, e.g. rotor.drop_speed; got {}", DescribeNode(key->node)));
-  const std::string model_key = key->node.Scalar();
-  const KeySpec* spec = FindKey(model_key);
-  if (!spec) {
-    if (IsStudyKey(model_key) || model_key == "sweep" || model_key.rfind("sweep.", 0) == 0)
-      Fail(key->value_location, name + ".key",
-           fmt::format("'{}' is not a model key: a sweep varies the keys of the model sections (rotor, tdb, "
-                       "contact, materials, thermal, environment, simulation)",
-                       model_key));
-    const std::string suggestion = SuggestKey(model_key);
-    if (FindKey(suggestion))
-      Fail(key->value_location, name + ".key",
-           fmt::format("unknown model key '{}'; did you mean '{}'?", model_key, suggestion));
-    Fail(key->value_location, name + ".key",
-         fmt::format("unknown model key '{}' (`tdb init` writes every key with its meaning)", model_key));
-  }
-  if (spec->kind == ValueKind::kBool || spec->kind == ValueKind::kEnum)
-    Fail(key->value_location, name + ".key",
-         fmt::format("'{}' is not a numeric model key ({}): a sweep varies numbers", model_key,
-                     spec->kind == ValueKind::kBool ? "it is true or false"
-                                                    : "it is one of " + Join(spec->enum_names)));
+  if (!key->IsScalar())
+    Fail(key->where, name + ".key",
+         fmt::format("expected a model key, e.g. rotor.drop_speed; got {}", Describe(*key)));
+  static const ModelKeyUse kSweepUse{/*integers=*/true, /*simulation=*/true, "a sweep varies numbers"};
+  const KeySpec* spec = &NumericModelKey(*key, kSweepUse);
+  const std::string& model_key = spec->key;
   for (std::size_t j = 0; j < before.size(); ++j)
     if (before[j].parameter.key == model_key)
-      Fail(key->value_location, name + ".key",
+      Fail(key->where, name + ".key",
            fmt::format("'{}' is already varied by {}; a key varies once", model_key, ParameterName(j)));
 
   ParsedSweepParameter parsed;
@@ -767,35 +412,32 @@ ParsedSweepParameter ParseSweepParameter(const std::string& source, const SweepI
   std::vector<double>& values = parsed.parameter.values;
 
   // a list of values
-  const SweepField* list = field("values");
+  const YamlNode* list = field("values");
   const char* const range_fields[] = {"from", "to", "step", "count"};
-  const SweepField* first_range = nullptr;
-  const char* first_range_name = nullptr;
+  const YamlNode* first_range = nullptr;
   for (const char* range_field : range_fields)
-    if (!first_range && field(range_field)) first_range = field(range_field), first_range_name = range_field;
+    if (!first_range) first_range = field(range_field);
   if (list && first_range)
-    Fail(first_range->key_location, name + "." + first_range_name,
+    Fail(first_range->key_where, first_range->key,
          "give either values or a range (from, to and step or count), not both");
   if (list) {
-    if (!list->node.IsSequence())
-      Fail(list->value_location, name + ".values",
-           fmt::format("expected a list of values, e.g. values: [1000 rpm, 2000 rpm]; got {}",
-                       DescribeNode(list->node)));
-    if (list->node.size() == 0)
-      Fail(list->value_location, name + ".values", "expected at least one value; got an empty list");
-    if (list->node.size() > kMaxSweepCases)
-      Fail(list->value_location, name + ".values",
-           fmt::format("has {} values; a sweep has at most {} cases", list->node.size(), kMaxSweepCases));
-    for (std::size_t i = 0; i < list->node.size(); ++i) {
-      const YAML::Node element = list->node[i];
-      const Location at = NodeLocation(source, item, element, list->value_location);
-      const double value = SweepModelValue(*spec, at, element);
+    if (!list->IsSequence())
+      Fail(list->where, name + ".values",
+           fmt::format("expected a list of values, e.g. values: [1000 rpm, 2000 rpm]; got {}", Describe(*list)));
+    if (list->size() == 0) Fail(list->where, name + ".values", "expected at least one value; got an empty list");
+    if (list->size() > kMaxSweepCases)
+      Fail(list->where, name + ".values",
+           fmt::format("has {} values; a sweep has at most {} cases", list->size(), kMaxSweepCases));
+    for (const YamlNode& element : list->children) {
+      const Location& at = element.where;
+      const double value = ModelValue(*spec, element, spec->key);
       for (std::size_t j = 0; j < values.size(); ++j)
         if (values[j] == value)
           Fail(at, name + ".values",
-               at.from_set() ? fmt::format("{} is listed twice; keep one", WithSiUnit(*spec, value))
-                             : fmt::format("{} is listed twice (also at {}); keep one", WithSiUnit(*spec, value),
-                                           parsed.locations[j].LineColumn()));
+               at.from_set() || parsed.locations[j].from_set()
+                   ? fmt::format("{} is listed twice; keep one", WithSiUnit(*spec, value))
+                   : fmt::format("{} is listed twice (also at {}); keep one", WithSiUnit(*spec, value),
+                                 parsed.locations[j].LineColumn()));
       values.push_back(value);
       parsed.locations.push_back(at);
     }
@@ -803,60 +445,57 @@ ParsedSweepParameter ParseSweepParameter(const std::string& source, const SweepI
   }
 
   // a range: from, to (both included) and step or count
-  const SweepField* from = field("from");
-  const SweepField* to = field("to");
-  const SweepField* step = field("step");
-  const SweepField* count = field("count");
-  if (!first_range)
-    Fail(where, name, "give the values, values: [...], or a range: from, to and step or count");
+  const YamlNode* from = field("from");
+  const YamlNode* to = field("to");
+  const YamlNode* step = field("step");
+  const YamlNode* count = field("count");
+  if (!first_range) Fail(where, name, "give the values, values: [...], or a range: from, to and step or count");
   if (!from) Fail(where, name, "a range needs from, to and one of step or count; from is missing");
   if (!to) Fail(where, name, "a range needs from, to and one of step or count; to is missing");
-  if (step && count) Fail(count->key_location, name + ".count", "give either step or count, not both");
+  if (step && count) Fail(count->key_where, name + ".count", "give either step or count, not both");
   if (!step && !count) Fail(where, name, "a range needs from, to and one of step or count; give step or count");
-  const double low = SweepModelValue(*spec, from->value_location, from->node);
-  const double high = SweepModelValue(*spec, to->value_location, to->node);
+  const double low = ModelValue(*spec, *from, spec->key);
+  const double high = ModelValue(*spec, *to, spec->key);
   if (!(low < high))
-    Fail(from->value_location, name + ".from",
-         fmt::format("must be less than to; got from '{}' = {} and to '{}' = {}", Trim(from->node.Scalar()),
-                     WithSiUnit(*spec, low), Trim(to->node.Scalar()), WithSiUnit(*spec, high)));
-  const SweepField* spacing = count ? count : step;
+    Fail(from->where, name + ".from",
+         fmt::format("must be less than to; got from '{}' = {} and to '{}' = {}", Trim(from->text),
+                     WithSiUnit(*spec, low), Trim(to->text), WithSiUnit(*spec, high)));
+  const YamlNode* spacing = count ? count : step;
   std::size_t points = 0;
   if (count) {
-    const std::string text = count->node.IsScalar() ? count->node.Scalar() : "";
-    const std::optional<double> number = count->node.IsScalar() ? ParseNumber(text) : std::nullopt;
+    const std::optional<double> number = count->IsScalar() ? ParseNumber(count->text) : std::nullopt;
     if (!number || *number != std::floor(*number) || *number < 2)
-      Fail(count->value_location, name + ".count",
+      Fail(count->where, name + ".count",
            fmt::format("must be an integer >= 2 (the number of values from `from` to `to`, both included); got {}",
-                       DescribeNode(count->node)));
+                       Describe(*count)));
     if (*number > static_cast<double>(kMaxSweepCases))
-      Fail(count->value_location, name + ".count",
+      Fail(count->where, name + ".count",
            fmt::format("must be at most {} (a sweep has at most {} cases); got {}", kMaxSweepCases, kMaxSweepCases,
-                       text));
+                       count->text));
     points = static_cast<std::size_t>(*number);
     for (std::size_t i = 0; i + 1 < points; ++i)
       values.push_back(low + (high - low) * static_cast<double>(i) / static_cast<double>(points - 1));
     values.push_back(high);
   } else {
     const std::string step_key = name + ".step";
-    const Entry entry = SweepValueEntry(*spec, step_key, step->value_location, step->node, /*check_range=*/false);
-    if (entry.unit && entry.unit->offset != 0.0)
-      Fail(step->value_location, step_key,
-           fmt::format("a step is a difference: write it in {} (got '{}')", spec->SiUnit(), Trim(entry.text)));
-    if (!entry.value)
-      Fail(step->value_location, step_key, fmt::format("must be a number; got '{}'", Trim(entry.text)));
-    const double delta = *entry.value;
+    const KeyReading reading = ReadKeyValue(*spec, step_key, *step, /*check_range=*/false);
+    if (reading.unit && reading.unit->offset != 0.0)
+      Fail(step->where, step_key,
+           fmt::format("a step is a difference: write it in {} (got '{}')", spec->SiUnit(), Trim(reading.text)));
+    if (!reading.value) Fail(step->where, step_key, fmt::format("must be a number; got '{}'", Trim(reading.text)));
+    const double delta = *reading.value;
     if (!(delta > 0))
-      Fail(step->value_location, step_key,
-           fmt::format("must be > 0, got {} (written as '{}')", WithSiUnit(*spec, delta), Trim(entry.text)));
+      Fail(step->where, step_key,
+           fmt::format("must be > 0, got {} (written as '{}')", WithSiUnit(*spec, delta), Trim(reading.text)));
     const double steps = (high - low) / delta;
     const double whole = std::round(steps);
     if (whole < 1 || std::abs(steps - whole) > 1e-9 * whole)
-      Fail(step->value_location, step_key,
+      Fail(step->where, step_key,
            fmt::format("'{}' does not divide to - from ({}): (to - from) / step = {}; choose a step that does, or "
                        "use count",
-                       Trim(entry.text), WithSiUnit(*spec, high - low), FormatNumber(steps)));
+                       Trim(reading.text), WithSiUnit(*spec, high - low), FormatNumber(steps)));
     if (whole + 1 > static_cast<double>(kMaxSweepCases))
-      Fail(step->value_location, step_key,
+      Fail(step->where, step_key,
            fmt::format("gives {} values; a sweep has at most {} cases", FormatNumber(whole + 1), kMaxSweepCases));
     points = static_cast<std::size_t>(whole) + 1;
     for (std::size_t i = 0; i + 1 < points; ++i) values.push_back(low + delta * static_cast<double>(i));
@@ -865,14 +504,12 @@ ParsedSweepParameter ParseSweepParameter(const std::string& source, const SweepI
   if (spec->kind == ValueKind::kInteger)
     for (const double value : values)
       if (value != std::floor(value))
-        Fail(spacing->value_location, name + (count ? ".count" : ".step"),
+        Fail(spacing->where, name + (count ? ".count" : ".step"),
              fmt::format("gives the value {} for the integer key {}: choose one that gives whole numbers, or list "
                          "the values",
                          FormatNumber(value), model_key));
   for (std::size_t i = 0; i < values.size(); ++i)
-    parsed.locations.push_back(i == 0                   ? from->value_location
-                               : i + 1 == values.size() ? to->value_location
-                                                        : spacing->value_location);
+    parsed.locations.push_back(i == 0 ? from->where : i + 1 == values.size() ? to->where : spacing->where);
   return parsed;
 }
 
@@ -888,55 +525,47 @@ KeySpec SweepSettingSpec(const char* key, ValueKind kind, double low, bool low_o
 
 // The sweep section after the model sections' ranges: the parameters and settings, then every case's
 // cross-field rules (each case is a study of its own).
-SweepDefinition ParseSweep(const std::string& source, const Collected& collected, const Location& kind_location,
-                           const StudyParameters& base) {
-  auto decisive = [&](const char* name) -> const SweepItem* {
-    const SweepItem* found = nullptr;
-    for (const SweepItem& item : collected.sweep_items)
-      if (item.name == name) found = &item;
-    return found;
-  };
-  const SweepItem* parameters = decisive("parameters");
+SweepDefinition ParseSweep(const Collected& collected, const Location& kind_location, const StudyParameters& base) {
+  const YamlNode* parameters = collected.sweep ? collected.sweep->Find("parameters") : nullptr;
   if (!parameters) {
-    if (collected.sweep_section)
-      Fail(*collected.sweep_section, "sweep.parameters",
+    if (collected.sweep)
+      Fail(collected.sweep->key_where, "sweep.parameters",
            "is missing: a sweep varies one or two model keys, e.g. parameters: [{key: rotor.drop_speed, from: 1000 "
            "rpm, to: 8000 rpm, count: 15}]");
     Fail(kind_location, "study.kind",
          "a sweep needs a sweep section: the keys it varies, e.g. sweep: {parameters: [{key: rotor.drop_speed, "
          "from: 1000 rpm, to: 8000 rpm, count: 15}]}");
   }
-  const YAML::Node& list = parameters->value;
+  const YamlNode& list = *parameters;
   if (!list.IsSequence())
-    Fail(parameters->value_location, "sweep.parameters",
+    Fail(list.where, "sweep.parameters",
          fmt::format("expected a list of one or two parameters, e.g. [{{key: rotor.drop_speed, values: [1000 rpm, "
                      "2000 rpm]}}]; got {}",
-                     DescribeNode(list)));
-  if (list.size() == 0)
-    Fail(parameters->value_location, "sweep.parameters", "expected one or two parameters; got an empty list");
+                     Describe(list)));
+  if (list.size() == 0) Fail(list.where, "sweep.parameters", "expected one or two parameters; got an empty list");
   if (list.size() > 2)
-    Fail(NodeLocation(source, *parameters, list[2], parameters->value_location), ParameterName(2),
+    Fail(list[2].where, ParameterName(2),
          fmt::format("at most two keys vary in a sweep (the grid is their product); got {}", list.size()));
   std::vector<ParsedSweepParameter> parsed;
-  for (std::size_t i = 0; i < list.size(); ++i) parsed.push_back(ParseSweepParameter(source, *parameters, i, parsed));
+  for (std::size_t i = 0; i < list.size(); ++i) parsed.push_back(ParseSweepParameter(list[i], i, parsed));
   if (parsed.size() == 2 &&
       parsed[0].parameter.values.size() * parsed[1].parameter.values.size() > kMaxSweepCases)
-    Fail(NodeLocation(source, *parameters, list[1], parameters->value_location), ParameterName(1),
+    Fail(list[1].where, ParameterName(1),
          fmt::format("the grid has {} x {} = {} cases; a sweep has at most {}", parsed[0].parameter.values.size(),
                      parsed[1].parameter.values.size(),
                      parsed[0].parameter.values.size() * parsed[1].parameter.values.size(), kMaxSweepCases));
 
   SweepDefinition sweep;
   for (const ParsedSweepParameter& p : parsed) sweep.parameters.push_back(p.parameter);
-  if (const SweepItem* item = decisive("limit_speed_tolerance")) {
+  if (const YamlNode* item = collected.sweep->Find("limit_speed_tolerance")) {
     static const KeySpec spec = SweepSettingSpec("sweep.limit_speed_tolerance", ValueKind::kNumber, 0, true);
-    sweep.limit_speed_tolerance = *SweepValueEntry(spec, spec.key, item->value_location, item->value, true).value;
+    sweep.limit_speed_tolerance = *ReadKeyValue(spec, spec.key, *item, true).value;
   }
   std::optional<double> spectrum;
-  if (const SweepItem* item = decisive("spectrum_max_frequency")) {
+  if (const YamlNode* item = collected.sweep->Find("spectrum_max_frequency")) {
     static const KeySpec spec =
         SweepSettingSpec("sweep.spectrum_max_frequency", ValueKind::kDerivedNumber, 0, false);
-    spectrum = SweepValueEntry(spec, spec.key, item->value_location, item->value, true).value;
+    spectrum = ReadKeyValue(spec, spec.key, *item, true).value;
   }
   // default: 1.5 x the largest drop speed of the grid
   double fastest = base.model.rotor.drop_speed;
@@ -975,20 +604,20 @@ SweepDefinition ParseSweep(const std::string& source, const Collected& collected
   return sweep;
 }
 
-Study Validate(const YAML::Node& root, const std::string& source, const std::string& default_name,
-               const std::vector<std::string>& overrides) {
+Study Validate(const YAML::Node& yaml, const std::string& source, const std::string& default_name,
+               const std::vector<std::string>& texts) {
   // syntax of the overrides (the file's syntax was checked when it was parsed)
-  std::vector<Entry> override_entries;
-  for (const std::string& text : overrides) override_entries.push_back(ParseOverride(text));
+  std::vector<Override> overrides;
+  for (const std::string& text : texts) overrides.push_back(ParseOverride(text, source));
 
   // keys
+  const YamlNode root = ReadYamlTree(yaml, source);
   Collected collected;
   if (root.IsMap()) {
-    Flatten(root, "", source, &collected);
+    Flatten(root, &collected);
   } else if (!root.IsNull()) {
-    Fail(At(source, root.Mark()), "study file",
-         fmt::format("a study is a map of sections ({}, ...), got {}", "study, rotor, tdb, contact",
-                     root.IsSequence() ? "a list" : "'" + root.Scalar() + "'"));
+    Fail(root.where, "study file",
+         fmt::format("a study is a map of sections ({}, ...), got {}", "study, rotor, tdb, contact", Describe(root)));
   }
   std::map<std::string, const Entry*> first_seen;
   for (const Entry& entry : collected.entries) {
@@ -997,23 +626,15 @@ Study Validate(const YAML::Node& root, const std::string& source, const std::str
       Fail(entry.key_location, entry.key,
            fmt::format("set twice (first at {}); keep one", it->second->key_location.LineColumn()));
   }
-  for (Entry& entry : override_entries) {
-    if (entry.key == "sweep") {
-      std::vector<std::string> keys(std::begin(kSweepKeys), std::end(kSweepKeys));
-      Fail(entry.key_location, entry.key,
-           fmt::format("is a section, not a key; set one of its keys: {}", Join(keys)));
-    }
-    if (entry.key.rfind("sweep.", 0) == 0) {
-      SweepItem item{entry.key.substr(std::string("sweep.").size()), entry.key_location, entry.value_location,
-                     entry.node};
-      if (!collected.sweep_section) collected.sweep_section = entry.key_location;
-      collected.sweep_items.push_back(std::move(item));
+  for (Override& set : overrides) {
+    if (set.in_section) {
+      ApplySectionOverride(set, &collected);
       continue;
     }
-    CheckOverrideKey(entry);
-    collected.entries.push_back(std::move(entry));
+    CheckOverrideKey(set.entry);
+    collected.entries.push_back(std::move(set.entry));
   }
-  CheckSweepKeys(source, collected.sweep_items);
+  if (collected.sweep) CheckSweepKeys(*collected.sweep);
   for (Entry& entry : collected.entries) entry.spec = FindKey(entry.key);
 
   // types: the kind first, as it decides what the rest of the file means
@@ -1023,44 +644,34 @@ Study Validate(const YAML::Node& root, const std::string& source, const std::str
   Location kind_location;
   kind_location.source = source;
   if (const Entry* kind_entry = Decisive(collected, "study.kind")) {
-    const KindInfo* kind = FindKind(kind_entry->text);
-    if (kind->arrives_with[0] != '\0')
-      Fail(kind_entry->value_location, "study.kind",
-           fmt::format("'{}' is not available in this version of tdb (it arrives with {})", kind->name,
-                       kind->arrives_with));
-    study.kind = kind->kind;
-    kind_location = kind_entry->value_location;
+    study.kind = *ParseStudyKind(kind_entry->text);
+    kind_location = kind_entry->where;
   }
-  if (study.kind != StudyKind::kSweep && collected.sweep_section)
-    Fail(*collected.sweep_section, "sweep",
+  if (study.kind != StudyKind::kSweep && collected.sweep)
+    Fail(collected.sweep->key_where, "sweep",
          fmt::format("the sweep section is for study.kind 'sweep', and this study is of kind '{}' (set "
                      "study.kind: sweep, or remove the section)",
                      StudyKindName(study.kind)));
-  if (study.kind != StudyKind::kOptimize && collected.optimize_section)
-    Fail(*collected.optimize_section, "optimize",
+  if (study.kind != StudyKind::kOptimize && collected.optimize)
+    Fail(collected.optimize->key_where, "optimize",
          fmt::format("the optimize section is for study.kind 'optimize', and this study is of kind '{}'",
                      StudyKindName(study.kind)));
-  if (study.kind == StudyKind::kOptimize && !collected.optimize_section)
+  if (study.kind == StudyKind::kOptimize && !collected.optimize)
     Fail(kind_location, "optimize", "a study of kind optimize needs an optimize section (`tdb init --kind optimize`)");
-  if (study.kind != StudyKind::kCalibrate && collected.calibrate_section)
-    Fail(*collected.calibrate_section, "calibrate",
+  if (study.kind != StudyKind::kCalibrate && collected.calibrate)
+    Fail(collected.calibrate->key_where, "calibrate",
          fmt::format("the calibrate section is for study.kind 'calibrate', and this study is of kind '{}'",
                      StudyKindName(study.kind)));
-  if (study.kind == StudyKind::kCalibrate && !collected.calibrate_section)
+  if (study.kind == StudyKind::kCalibrate && !collected.calibrate)
     Fail(kind_location, "calibrate",
          "a study of kind calibrate needs a calibrate section (`tdb init --kind calibrate`)");
-  for (const KindSection& section : collected.kind_sections)
-    Fail(section.location, section.key,
-         fmt::format("the {0} section is for study.kind '{0}', which is not available in this version of tdb (it "
-                     "arrives with {1})",
-                     section.kind->name, section.kind->arrives_with));
   for (Entry& entry : collected.entries) {
     if (entry.is_section)
-      Fail(entry.value_location, entry.key,
+      Fail(entry.where, entry.key,
            fmt::format("is a section: expected its keys beneath it ({}), got {}", ChildrenOf(entry.key),
-                       DescribeShape(entry.shape, entry.text)));
+                       Describe(entry.type, entry.text)));
     if (entry.spec) {
-      CheckModelType(entry);
+      CheckType(entry);
     } else {
       CheckStudyType(entry);
     }
@@ -1094,7 +705,7 @@ Study Validate(const YAML::Node& root, const std::string& source, const std::str
     Entry name;
     name.key = "study.name";
     name.text = default_name;
-    name.value_location.source = source;
+    name.where.source = source;
     CheckStudyName(name);
   }
 
@@ -1103,14 +714,12 @@ Study Validate(const YAML::Node& root, const std::string& source, const std::str
   if (auto problem = FindProblem(study.parameters.model)) FailProblem(collected, source, *problem);
   if (auto problem = FindProblem(study.parameters.options)) FailProblem(collected, source, *problem);
 
-  // the sweep section (its values are values of model keys; each case is checked as a study of its own)
-  if (study.kind == StudyKind::kSweep) study.sweep = ParseSweep(source, collected, kind_location, study.parameters);
-  if (study.kind == StudyKind::kOptimize)
-    study.optimize = ParseOptimizeSection(collected.optimize_node, source, collected.optimize_section->line,
-                                          collected.optimize_section->column, study.parameters);
+  // the section of the kind (a sweep's values are values of model keys; each case is checked as a study of its
+  // own)
+  if (study.kind == StudyKind::kSweep) study.sweep = ParseSweep(collected, kind_location, study.parameters);
+  if (study.kind == StudyKind::kOptimize) study.optimize = ParseOptimizeSection(*collected.optimize, study.parameters);
   if (study.kind == StudyKind::kCalibrate)
-    study.calibrate = ParseCalibrateSection(collected.calibrate_node, source, collected.calibrate_section->line,
-                                            collected.calibrate_section->column, study.parameters);
+    study.calibrate = ParseCalibrateSection(*collected.calibrate, source, study.parameters);
   return study;
 }
 
@@ -1120,9 +729,9 @@ std::string SuggestKey(std::string_view unknown_key) {
   std::vector<std::string> candidates(std::begin(kStudyKeys), std::end(kStudyKeys));
   for (const KeySpec& spec : ModelKeys()) candidates.push_back(spec.key);
   for (const std::string& group : Groups()) candidates.push_back(group);
-  for (const KindInfo& info : kKinds)
-    if (info.kind != StudyKind::kSimulate) candidates.push_back(info.name);
-  for (const char* key : kSweepKeys) candidates.push_back(std::string("sweep.") + key);
+  for (const StudyKind kind : AllStudyKinds())
+    if (kind != StudyKind::kSimulate) candidates.push_back(StudyKindName(kind));
+  for (const std::string& key : kSweepKeys) candidates.push_back("sweep." + key);
 
   const std::string_view last = LastComponent(unknown_key);
   const std::string_view parent = Parent(unknown_key);
@@ -1156,13 +765,13 @@ Study LoadStudyText(std::string_view text, const std::string& source, const std:
   try {
     root = YAML::Load(std::string(text));
   } catch (const YAML::Exception& error) {
-    throw InputError(fmt::format("{}: YAML syntax error: {}", At(source, error.mark).Prefix(), error.msg));
+    throw InputError(fmt::format("{}: YAML syntax error: {}", MarkLocation(source, error.mark).Prefix(), error.msg));
   }
   try {
     return Validate(root, source, default_name, overrides);
   } catch (const YAML::Exception& error) {
     // yaml-cpp may still complain while the tree is walked (e.g. an alias it cannot follow)
-    throw InputError(fmt::format("{}: YAML error: {}", At(source, error.mark).Prefix(), error.msg));
+    throw InputError(fmt::format("{}: YAML error: {}", MarkLocation(source, error.mark).Prefix(), error.msg));
   }
 }
 

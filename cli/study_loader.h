@@ -1,4 +1,4 @@
-// Study files (YAML) -> validated typed structs.
+// Study files (YAML) -> validated typed structs (cli/yaml_reader.h reads the YAML, with locations).
 //
 // Validation runs in passes so that the first message a user sees is about the most basic problem: syntax,
 // then keys, then types, then units, then ranges, then cross-field rules (tdb::FindProblem). Every message is
@@ -33,7 +33,10 @@ class InputError : public std::runtime_error {
 // What a location reads as for the study built into the executable.
 inline constexpr char kEmbeddedStudySource[] = "<embedded default study>";
 
-// Reads and validates a study file; `overrides` are the `--set KEY=VALUE` texts, applied after the file.
+// Reads and validates a study file; `overrides` are the `--set KEY=VALUE` texts, applied to what the file says
+// before anything is checked: a key of the study or model sections as if the file ended with it, a key of the
+// sweep, optimize or calibrate section (list items as [N], e.g. sweep.parameters[0].count) in place of the
+// file's value there (cli/yaml_reader.h).
 Study LoadStudyFile(const std::string& path, const std::vector<std::string>& overrides = {});
 
 // The same for study text already in memory. `source` names it in messages, `default_name` is study.name when
