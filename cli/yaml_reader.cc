@@ -76,9 +76,12 @@ struct TreeBuilder {
   // `out` has its name, key and key_where; `fallback` is where an empty value is
   void Build(const YAML::Node& yaml, YamlNode& out, const Location& fallback, int depth) {
     out.where = !yaml.IsDefined() || yaml.IsNull() ? (set ? *set : fallback) : At(yaml.Mark(), fallback);
-    if (depth > kMaxDepth)
-      ::tdb::cli::Fail(out.where, out.key.empty() ? "study file" : out.key,
+    if (depth > kMaxDepth) {
+      // named by the outermost key (the path to here repeats itself)
+      const std::string outer = out.key.substr(0, out.key.find_first_of(".["));
+      ::tdb::cli::Fail(out.where, outer.empty() ? "study file" : outer,
                        fmt::format("is nested more than {} levels deep (an alias that contains itself?)", kMaxDepth));
+    }
     if (++count > kMaxNodes)
       ::tdb::cli::Fail(out.where, out.key.empty() ? "study file" : out.key,
                        fmt::format("the document has more than {} values (aliases that expand into each other?)",

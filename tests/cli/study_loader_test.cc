@@ -118,18 +118,18 @@ TEST(StudyLoaderErrors, KeySetTwice) {
   EXPECT_EQ(ErrorOf("tdb:\n  width: 1\ntdb.width: 2\n"), "s.yaml:3:1: tdb.width: set twice (first at 2:3); keep one");
 }
 
-TEST(StudyLoaderErrors, OtherKindsAreNotAvailable) {
-  // sweep is available: its section is checked (tests/cli/sweep_test.cc has the rest)
+TEST(StudyLoaderErrors, EachKindHasItsSection) {
+  // sweep: its section is checked (tests/cli/sweep_test.cc has the rest)
   EXPECT_EQ(ErrorOf("study:\n  kind: sweep\nsweep:\n  cases: 3\n"),
             "s.yaml:4:3: sweep.cases: unknown key; the keys of 'sweep' are: parameters, limit_speed_tolerance, "
             "spectrum_max_frequency");
-  // optimize is available: it needs its section (tests/cli/optimize_cli_test.cc has the rest)
+  // optimize: it needs its section (tests/cli/optimize_cli_test.cc has the rest)
   EXPECT_EQ(ErrorOf("study: {kind: optimize}\n"),
             "s.yaml:1:15: optimize: a study of kind optimize needs an optimize section (`tdb init --kind optimize`)");
   EXPECT_EQ(ErrorOf("optimize: {}\n"),
             "s.yaml:1:1: optimize: the optimize section is for study.kind 'optimize', and this study is of kind "
             "'simulate'");
-  // calibrate is available: it needs its section (tests/cli/calibrate_cli_test.cc has the rest)
+  // calibrate: it needs its section (tests/cli/calibrate_cli_test.cc has the rest)
   EXPECT_EQ(ErrorOf("study: {kind: calibrate}\n"),
             "s.yaml:1:15: calibrate: a study of kind calibrate needs a calibrate section (`tdb init --kind "
             "calibrate`)");
@@ -207,7 +207,7 @@ TEST(StudyLoaderErrors, OutOfRange) {
             "s.yaml:2:9: study.name: must be usable as a folder name (runs/<name>/): not empty, no '/', got 'a/b'");
 }
 
-// ---- the contradictory values of the issue
+// ---- contradictory values (the cross-field rules of the core)
 
 TEST(StudyLoaderErrors, ClearanceNotPositive) {
   EXPECT_EQ(ErrorOf("tdb:\n  radial_clearance: 0\n"), "s.yaml:2:21: tdb.radial_clearance: must be > 0, got 0 m");
