@@ -3,11 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <limits>
-#include <map>
 #include <memory>
 #include <set>
-#include <sstream>
+#include <vector>
 
 #include <fmt/format.h>
 
