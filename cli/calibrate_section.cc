@@ -9,13 +9,15 @@
 
 #include <fmt/format.h>
 
-#include "cli/effective_study.h"
+#include "cli/input_error.h"
 #include "cli/measured_data.h"
 #include "study/calibrate_problem.h"
 #include "study/model_keys.h"
 #include "study/units.h"
 
 namespace tdb::cli {
+
+using namespace ::tdb::study;  // the key registry and the units, throughout this file
 namespace {
 
 namespace cal = tdb::calibration;
@@ -253,96 +255,6 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
   if (!BuildCalibrationProblem(*definition, base).IsValid(&why)) Fail(section.key_where, "calibrate", why);
   if (!options.IsValid(&why)) Fail(section.key_where, "calibrate", why);
   return definition;
-}
-
-namespace {
-
-std::string Num(double value) { return std::isfinite(value) ? FormatNumber(value) : (value > 0 ? ".inf" : ".nan"); }
-
-std::string ResidualYaml(const std::string& head, const cal::TimeSeriesResidual& s) {
-  std::string out = fmt::format("{}{{channel: {}, sigma: {}, from: {}", head, s.channel, Num(s.sigma), Num(s.t_begin));
-  if (std::isfinite(s.t_end)) out += ", until: " + Num(s.t_end);
-  out += fmt::format(", estimate_offset: {}", s.estimate_offset ? "true" : "false");
-  if (s.drop != cal::kEveryDrop) out += fmt::format(", drop: {}", s.drop);
-  return out + "}\n";
-}
-
-std::string FeatureYaml(const std::string& head, const cal::FeatureResidual& f) {
-  std::string out = fmt::format("{}{{kind: {}, sigma: {}", head, cal::FeatureKindName(f.kind), Num(f.sigma));
-  if (f.t_begin) out += ", from: " + Num(*f.t_begin);
-  if (f.t_end) out += ", until: " + Num(*f.t_end);
-  out += ", contact_threshold: " + Num(f.contact_threshold);
-  out += fmt::format(", max_events: {}", f.max_events);
-  if (f.drop != cal::kEveryDrop) out += fmt::format(", drop: {}", f.drop);
-  if (!f.measured.empty()) {
-    std::string values;
-    for (double v : f.measured) values += (values.empty() ? "" : ", ") + Num(v);
-    out += ", measured: [" + values + "]";
-  }
-  return out + "}\n";
-}
-
-constexpr char kTemplateSection[] = R"(
-# The calibration: which model keys to fit to which measured drops. The sections above are the base model and
-# hold the values that are not fitted; each fitted key starts at `initial`.
-calibrate:
-  drops:                                     # one entry per measured drop (a CSV file); fitted jointly
-    - file: data/drop_ca0.2mm.csv            # relative to this study file; '#' comment lines at the top are allowed
-      set: {tdb.axial_clearance: 0.2 mm}     # the scenario it was measured at (any model keys)
-      columns:                               # channel -> CSV column, its unit, and a sensor offset to subtract
-        t: {column: time, unit: ms}          # the time column: strictly increasing, t = 0 at the release
-        z: {column: z_um, unit: um, offset: 0 um}
-        axial_force: {column: Fa_kN, unit: kN}
-      # duration: 60 ms                      # simulated time; default: the latest `until` below (or the last sample)
-  parameters:                                # the fitted keys: any numeric model key, bounds in its units
-    - {key: contact.kappa, lower: 0.01 s/m, upper: 1 s/m, initial: 0.3 s/m}
-    - {key: tdb.support.axial_stiffness, lower: 1e8 N/m, upper: 1e10 N/m, initial: 3e9 N/m, scale: log}
-  time_series:                               # (simulated - measured) / sigma at every sample in [from, until]
-    - {channel: z, sigma: 1 um, until: 60 ms, estimate_offset: true}           # sigma: the sensor noise
-    - {channel: axial_force, sigma: 200 N, until: 60 ms, estimate_offset: true}
-  features:                                  # first_axial_impact_time, peak_axial_force, bounce_times,
-    - {kind: first_axial_impact_time, sigma: 0.05 ms}   # ring_spinup_time, settled_whirl_speed, settled_orbit_radius
-  loss: {kind: none}                         # none | huber | cauchy (with scale: in sigmas) against outliers
-  max_iterations: 30                         # Levenberg-Marquardt iterations
-  relative_tolerance: 1e-6                   # integrator tolerance of every fitted simulation (smooth differences)
-)";
-
-}  // namespace
-
-std::string CalibrateSectionYaml(const CalibrateDefinition* definition) {
-  if (!definition) return kTemplateSection;
-  std::string out =
-      "\n# The calibration (SI; file paths absolute): the sections above are the base model, each fitted key starts "
-      "at `initial`.\ncalibrate:\n  drops:\n";
-  for (const CalibrateDrop& drop : definition->drops) {
-    out += "    - file: " + QuoteYaml(drop.file) + "\n";
-    if (!drop.set.empty()) {
-      std::string set;
-      for (const auto& [key, value] : drop.set) set += (set.empty() ? "" : ", ") + key + ": " + Num(value);
-      out += "      set: {" + set + "}\n";
-    }
-    out += "      columns:\n";
-    std::vector<ColumnMap> maps = {drop.time};
-    maps.insert(maps.end(), drop.channels.begin(), drop.channels.end());
-    for (const ColumnMap& map : maps)
-      out += fmt::format("        {}: {{column: {}, unit: {}, offset: {}}}\n", map.channel, QuoteYaml(map.column),
-                         QuoteYaml(map.unit), Num(map.offset_si));
-    out += "      duration: " + Num(drop.duration) + "\n";
-  }
-  out += "  parameters:\n";
-  for (const CalibrateParameter& p : definition->parameters)
-    out += fmt::format("    - {{key: {}, lower: {}, upper: {}, initial: {}, scale: {}}}\n", p.key, Num(p.lower),
-                       Num(p.upper), Num(p.initial), p.log_scale ? "log" : "linear");
-  if (!definition->time_series.empty()) out += "  time_series:\n";
-  for (const cal::TimeSeriesResidual& s : definition->time_series) out += ResidualYaml("    - ", s);
-  if (!definition->features.empty()) out += "  features:\n";
-  for (const cal::FeatureResidual& f : definition->features) out += FeatureYaml("    - ", f);
-  const cal::CalibrationOptions& o = definition->options;
-  out += fmt::format("  loss: {{kind: {}, scale: {}}}\n", cal::RobustLossName(o.loss), Num(o.loss_scale));
-  out += fmt::format("  max_iterations: {}\n", o.max_iterations);
-  out += "  relative_tolerance: " + Num(o.relative_tolerance) + "\n";
-  out += fmt::format("  threads: {}\n", o.threads);
-  return out;
 }
 
 }  // namespace tdb::cli

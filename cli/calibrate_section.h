@@ -1,5 +1,5 @@
-// `kind: calibrate`: the calibrate section of a study, read strictly with located errors (its recordings loaded),
-// and written back for the effective study and `tdb init`.
+// `kind: calibrate`: the calibrate section of a study, read strictly with located errors, its recordings loaded
+// (cli/effective_study.h writes it back).
 //
 //   calibrate:
 //     drops:                    # one per measured drop, fitted jointly
@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "cli/study_loader.h"
 #include "cli/yaml_reader.h"
+#include "study/study.h"
 
 namespace tdb::cli {
 
@@ -32,12 +32,9 @@ const std::vector<std::string>& CalibrateSectionKeys();
 // Reads the calibrate section (`section`, with --set overrides applied) of the study file `source` (CSV paths
 // are relative to its folder) against the study's base parameters; loads every CSV. Throws InputError with
 // `FILE:LINE:COL: KEY: what is wrong`.
-std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode& section, const std::string& source,
-                                                                 const StudyParameters& base);
-
-// The calibrate section as the effective study writes it (SI, absolute file paths), or for `tdb init` an
-// example (definition == nullptr).
-std::string CalibrateSectionYaml(const CalibrateDefinition* definition);
+std::shared_ptr<const study::CalibrateDefinition> ParseCalibrateSection(const YamlNode& section,
+                                                                        const std::string& source,
+                                                                        const study::StudyParameters& base);
 
 }  // namespace tdb::cli
 

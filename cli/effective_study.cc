@@ -5,8 +5,6 @@
 
 #include <fmt/format.h>
 
-#include "cli/calibrate_section.h"
-#include "cli/optimize_study.h"
 #include "study/units.h"
 
 namespace tdb::cli {
@@ -105,6 +103,156 @@ std::string KeyComment(const KeySpec& spec, const StudyParameters& values, Mode 
 constexpr char kToleranceComment[] = "[rad/s] bisection tolerance of the limit speed (default 25 rpm)";
 constexpr char kSpectrumComment[] =
     "[rad/s] waterfall lines kept: |whirl speed| <= this (default: 1.5 x the largest drop speed)";
+
+// ---- the optimize section
+
+std::string OptimizeSectionYaml(const OptimizeDefinition& d, bool example) {
+  std::string out = "\n";
+  auto line = [&](const std::string& text, const std::string& comment) {
+    out += comment.empty() ? text + "\n" : fmt::format("{:<60} # {}\n", text, comment);
+  };
+  line("optimize:", example ? "the design optimization: every design is judged on the scenarios below"
+                            : "the design optimization, every value in SI");
+  line("  scenarios:", "the drops every design is judged on: a name and model-key overrides");
+  for (const OptimizeScenarioDef& s : d.scenarios) {
+    std::string set;
+    for (const auto& [key, value] : s.set) set += (set.empty() ? "" : ", ") + key + ": " + FormatNumber(value);
+    line(fmt::format("    - {{name: {}, set: {{{}}}}}", QuoteYaml(s.name), set), "");
+  }
+  line("  design_variables:", "[SI] any numeric model key, bounds, initial value (the baseline), linear | log");
+  for (const OptimizeVariableDef& v : d.variables)
+    line(fmt::format("    - {{key: {}, lower: {}, upper: {}, initial: {}, scale: {}}}", v.key, FormatNumber(v.lower),
+                     FormatNumber(v.upper), FormatNumber(v.initial), v.log_scale ? "log" : "linear"),
+         "");
+  line("  objective:", "J = sum of weight * aggregate(metric) / reference; reference default: the baseline's");
+  line("    terms:", "");
+  for (const OptimizeTermDef& t : d.terms)
+    line(fmt::format("      - {{metric: {}, weight: {}{}}}", t.metric, FormatNumber(t.weight),
+                     t.reference ? ", reference: " + FormatNumber(*t.reference) : std::string()),
+         "");
+  line(std::string("    aggregate: ") + optim::AggregationName(d.aggregate), "[max | mean] over the scenarios");
+  if (d.constraints.empty()) {
+    line("  constraints: []", "metric aggregate <= max: or >= min: a limit");
+  } else {
+    line("  constraints:", "metric aggregate <= max: or >= min: a limit [metric's unit]; aggregate default: worst");
+    for (const OptimizeConstraintDef& c : d.constraints)
+      line(fmt::format("    - {{metric: {}, {}: {}{}}}", c.metric, c.at_most ? "max" : "min", FormatNumber(c.limit),
+                       c.aggregate ? std::string(", aggregate: ") + optim::AggregationName(*c.aggregate) : std::string()),
+           "");
+  }
+  line("  optimizer:", "LN_COBYLA | LN_BOBYQA | LN_SBPLX | LN_NELDERMEAD | GN_DIRECT_L | GN_CRS2_LM | GN_ISRES | "
+                       "GN_MLSL_LDS | AUGLAG | IPOPT");
+  line(std::string("    algorithm: ") + optim::AlgorithmName(d.algorithm), "");
+  line(std::string("    local_algorithm: ") + optim::AlgorithmName(d.local_algorithm), "of GN_MLSL_LDS and AUGLAG");
+  line("    max_evaluations: " + std::to_string(d.max_evaluations), "distinct designs, the baseline included");
+  line("    max_time: " + FormatNumber(d.max_time_s), "[s] wall time; 0: unlimited");
+  line("    xtol_rel: " + FormatNumber(d.xtol_rel), "[-] relative change of the scaled design");
+  line("    ftol_rel: " + FormatNumber(d.ftol_rel), "[-] relative change of the objective");
+  line("    initial_step: " + FormatNumber(d.initial_step), "[-] fraction of each box width; 0: NLopt's choice");
+  line("    feasibility_tolerance: " + FormatNumber(d.feasibility_tolerance), "[-] on the normalized constraints");
+  return out;
+}
+
+OptimizeDefinition ExampleOptimizeDefinition() {
+  OptimizeDefinition d;
+  d.scenarios = {{"drop_3000rpm", {{"rotor.drop_speed", 3000 * kRpm}}},
+                 {"drop_6000rpm", {{"rotor.drop_speed", 6000 * kRpm}}}};
+  d.variables = {{"tdb.radial_clearance", 0.15e-3, 0.5e-3, 0.3e-3, false},
+                 {"tdb.support.radial_stiffness", 1e8, 2e9, 8.335e8, true}};
+  d.terms = {{"peak_radial_force_N", 1, std::nullopt}};
+  d.constraints = {{"temperature_rise_K.inner_ring", true, 60, std::nullopt}};
+  return d;
+}
+
+// ---- the calibrate section
+
+namespace cal = tdb::calibration;
+
+std::string Num(double value) { return std::isfinite(value) ? FormatNumber(value) : (value > 0 ? ".inf" : ".nan"); }
+
+std::string ResidualYaml(const std::string& head, const cal::TimeSeriesResidual& s) {
+  std::string out = fmt::format("{}{{channel: {}, sigma: {}, from: {}", head, s.channel, Num(s.sigma), Num(s.t_begin));
+  if (std::isfinite(s.t_end)) out += ", until: " + Num(s.t_end);
+  out += fmt::format(", estimate_offset: {}", s.estimate_offset ? "true" : "false");
+  if (s.drop != cal::kEveryDrop) out += fmt::format(", drop: {}", s.drop);
+  return out + "}\n";
+}
+
+std::string FeatureYaml(const std::string& head, const cal::FeatureResidual& f) {
+  std::string out = fmt::format("{}{{kind: {}, sigma: {}", head, cal::FeatureKindName(f.kind), Num(f.sigma));
+  if (f.t_begin) out += ", from: " + Num(*f.t_begin);
+  if (f.t_end) out += ", until: " + Num(*f.t_end);
+  out += ", contact_threshold: " + Num(f.contact_threshold);
+  out += fmt::format(", max_events: {}", f.max_events);
+  if (f.drop != cal::kEveryDrop) out += fmt::format(", drop: {}", f.drop);
+  if (!f.measured.empty()) {
+    std::string values;
+    for (double v : f.measured) values += (values.empty() ? "" : ", ") + Num(v);
+    out += ", measured: [" + values + "]";
+  }
+  return out + "}\n";
+}
+
+constexpr char kTemplateSection[] = R"(
+# The calibration: which model keys to fit to which measured drops. The sections above are the base model and
+# hold the values that are not fitted; each fitted key starts at `initial`.
+calibrate:
+  drops:                                     # one entry per measured drop (a CSV file); fitted jointly
+    - file: data/drop_ca0.2mm.csv            # relative to this study file; '#' comment lines at the top are allowed
+      set: {tdb.axial_clearance: 0.2 mm}     # the scenario it was measured at (any model keys)
+      columns:                               # channel -> CSV column, its unit, and a sensor offset to subtract
+        t: {column: time, unit: ms}          # the time column: strictly increasing, t = 0 at the release
+        z: {column: z_um, unit: um, offset: 0 um}
+        axial_force: {column: Fa_kN, unit: kN}
+      # duration: 60 ms                      # simulated time; default: the latest `until` below (or the last sample)
+  parameters:                                # the fitted keys: any numeric model key, bounds in its units
+    - {key: contact.kappa, lower: 0.01 s/m, upper: 1 s/m, initial: 0.3 s/m}
+    - {key: tdb.support.axial_stiffness, lower: 1e8 N/m, upper: 1e10 N/m, initial: 3e9 N/m, scale: log}
+  time_series:                               # (simulated - measured) / sigma at every sample in [from, until]
+    - {channel: z, sigma: 1 um, until: 60 ms, estimate_offset: true}           # sigma: the sensor noise
+    - {channel: axial_force, sigma: 200 N, until: 60 ms, estimate_offset: true}
+  features:                                  # first_axial_impact_time, peak_axial_force, bounce_times,
+    - {kind: first_axial_impact_time, sigma: 0.05 ms}   # ring_spinup_time, settled_whirl_speed, settled_orbit_radius
+  loss: {kind: none}                         # none | huber | cauchy (with scale: in sigmas) against outliers
+  max_iterations: 30                         # Levenberg-Marquardt iterations
+  relative_tolerance: 1e-6                   # integrator tolerance of every fitted simulation (smooth differences)
+)";
+
+std::string CalibrateSectionYaml(const CalibrateDefinition* definition) {
+  if (!definition) return kTemplateSection;
+  std::string out =
+      "\n# The calibration (SI; file paths absolute): the sections above are the base model, each fitted key starts "
+      "at `initial`.\ncalibrate:\n  drops:\n";
+  for (const CalibrateDrop& drop : definition->drops) {
+    out += "    - file: " + QuoteYaml(drop.file) + "\n";
+    if (!drop.set.empty()) {
+      std::string set;
+      for (const auto& [key, value] : drop.set) set += (set.empty() ? "" : ", ") + key + ": " + Num(value);
+      out += "      set: {" + set + "}\n";
+    }
+    out += "      columns:\n";
+    std::vector<ColumnMap> maps = {drop.time};
+    maps.insert(maps.end(), drop.channels.begin(), drop.channels.end());
+    for (const ColumnMap& map : maps)
+      out += fmt::format("        {}: {{column: {}, unit: {}, offset: {}}}\n", map.channel, QuoteYaml(map.column),
+                         QuoteYaml(map.unit), Num(map.offset_si));
+    out += "      duration: " + Num(drop.duration) + "\n";
+  }
+  out += "  parameters:\n";
+  for (const CalibrateParameter& p : definition->parameters)
+    out += fmt::format("    - {{key: {}, lower: {}, upper: {}, initial: {}, scale: {}}}\n", p.key, Num(p.lower),
+                       Num(p.upper), Num(p.initial), p.log_scale ? "log" : "linear");
+  if (!definition->time_series.empty()) out += "  time_series:\n";
+  for (const cal::TimeSeriesResidual& s : definition->time_series) out += ResidualYaml("    - ", s);
+  if (!definition->features.empty()) out += "  features:\n";
+  for (const cal::FeatureResidual& f : definition->features) out += FeatureYaml("    - ", f);
+  const cal::CalibrationOptions& o = definition->options;
+  out += fmt::format("  loss: {{kind: {}, scale: {}}}\n", cal::RobustLossName(o.loss), Num(o.loss_scale));
+  out += fmt::format("  max_iterations: {}\n", o.max_iterations);
+  out += "  relative_tolerance: " + Num(o.relative_tolerance) + "\n";
+  out += fmt::format("  threads: {}\n", o.threads);
+  return out;
+}
 
 // The sweep section: in the effective study every value of the grid in SI, in the template an example range.
 void WriteSweepSection(const Study& study, Mode mode, std::string* out) {

@@ -11,10 +11,12 @@
 #include <fmt/format.h>
 
 #include "cli/csv.h"
-#include "cli/study_loader.h"
+#include "cli/input_error.h"
 #include "study/model_keys.h"
 
 namespace tdb::cli {
+
+using namespace ::tdb::study;  // the key registry and the units, throughout this file
 namespace {
 
 std::string Trim(std::string_view text) {

@@ -9,7 +9,7 @@
 #include <functional>
 #include <string>
 
-#include "cli/optimize_study.h"
+#include "cli/study_loader.h"
 #include "optim/design_problem.h"
 #include "optim/optimizer.h"
 

@@ -8,8 +8,7 @@
 
 #include <fmt/format.h>
 
-#include "cli/effective_study.h"
-#include "cli/study_loader.h"
+#include "cli/input_error.h"
 #include "optim/design_problem.h"
 #include "optim/optimizer.h"
 #include "study/model_keys.h"
@@ -17,6 +16,8 @@
 #include "study/units.h"
 
 namespace tdb::cli {
+
+using namespace ::tdb::study;  // the key registry and the units, throughout this file
 namespace {
 
 // what a design variable, and a scenario's set, may be
@@ -235,64 +236,6 @@ OptimizeDefinition ParseOptimizeSection(const YamlNode& section, const StudyPara
   const optim::DesignProblem problem = BuildDesignProblem(d, base);
   if (const auto issue = optim::FindProblem(problem))
     Fail(Locate(where, issue->key, section_at), "optimize." + issue->key, issue->message);
-  return d;
-}
-
-std::string OptimizeSectionYaml(const OptimizeDefinition& d, bool example) {
-  std::string out = "\n";
-  auto line = [&](const std::string& text, const std::string& comment) {
-    out += comment.empty() ? text + "\n" : fmt::format("{:<60} # {}\n", text, comment);
-  };
-  line("optimize:", example ? "the design optimization: every design is judged on the scenarios below"
-                            : "the design optimization, every value in SI");
-  line("  scenarios:", "the drops every design is judged on: a name and model-key overrides");
-  for (const OptimizeScenarioDef& s : d.scenarios) {
-    std::string set;
-    for (const auto& [key, value] : s.set) set += (set.empty() ? "" : ", ") + key + ": " + FormatNumber(value);
-    line(fmt::format("    - {{name: {}, set: {{{}}}}}", QuoteYaml(s.name), set), "");
-  }
-  line("  design_variables:", "[SI] any numeric model key, bounds, initial value (the baseline), linear | log");
-  for (const OptimizeVariableDef& v : d.variables)
-    line(fmt::format("    - {{key: {}, lower: {}, upper: {}, initial: {}, scale: {}}}", v.key, FormatNumber(v.lower),
-                     FormatNumber(v.upper), FormatNumber(v.initial), v.log_scale ? "log" : "linear"),
-         "");
-  line("  objective:", "J = sum of weight * aggregate(metric) / reference; reference default: the baseline's");
-  line("    terms:", "");
-  for (const OptimizeTermDef& t : d.terms)
-    line(fmt::format("      - {{metric: {}, weight: {}{}}}", t.metric, FormatNumber(t.weight),
-                     t.reference ? ", reference: " + FormatNumber(*t.reference) : std::string()),
-         "");
-  line(std::string("    aggregate: ") + optim::AggregationName(d.aggregate), "[max | mean] over the scenarios");
-  if (d.constraints.empty()) {
-    line("  constraints: []", "metric aggregate <= max: or >= min: a limit");
-  } else {
-    line("  constraints:", "metric aggregate <= max: or >= min: a limit [metric's unit]; aggregate default: worst");
-    for (const OptimizeConstraintDef& c : d.constraints)
-      line(fmt::format("    - {{metric: {}, {}: {}{}}}", c.metric, c.at_most ? "max" : "min", FormatNumber(c.limit),
-                       c.aggregate ? std::string(", aggregate: ") + optim::AggregationName(*c.aggregate) : std::string()),
-           "");
-  }
-  line("  optimizer:", "LN_COBYLA | LN_BOBYQA | LN_SBPLX | LN_NELDERMEAD | GN_DIRECT_L | GN_CRS2_LM | GN_ISRES | "
-                       "GN_MLSL_LDS | AUGLAG | IPOPT");
-  line(std::string("    algorithm: ") + optim::AlgorithmName(d.algorithm), "");
-  line(std::string("    local_algorithm: ") + optim::AlgorithmName(d.local_algorithm), "of GN_MLSL_LDS and AUGLAG");
-  line("    max_evaluations: " + std::to_string(d.max_evaluations), "distinct designs, the baseline included");
-  line("    max_time: " + FormatNumber(d.max_time_s), "[s] wall time; 0: unlimited");
-  line("    xtol_rel: " + FormatNumber(d.xtol_rel), "[-] relative change of the scaled design");
-  line("    ftol_rel: " + FormatNumber(d.ftol_rel), "[-] relative change of the objective");
-  line("    initial_step: " + FormatNumber(d.initial_step), "[-] fraction of each box width; 0: NLopt's choice");
-  line("    feasibility_tolerance: " + FormatNumber(d.feasibility_tolerance), "[-] on the normalized constraints");
-  return out;
-}
-
-OptimizeDefinition ExampleOptimizeDefinition() {
-  OptimizeDefinition d;
-  d.scenarios = {{"drop_3000rpm", {{"rotor.drop_speed", 3000 * kRpm}}},
-                 {"drop_6000rpm", {{"rotor.drop_speed", 6000 * kRpm}}}};
-  d.variables = {{"tdb.radial_clearance", 0.15e-3, 0.5e-3, 0.3e-3, false},
-                 {"tdb.support.radial_stiffness", 1e8, 2e9, 8.335e8, true}};
-  d.terms = {{"peak_radial_force_N", 1, std::nullopt}};
-  d.constraints = {{"temperature_rise_K.inner_ring", true, 60, std::nullopt}};
   return d;
 }
 

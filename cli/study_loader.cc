@@ -64,16 +64,6 @@ bool IsGroup(std::string_view key) {
   return std::find(groups.begin(), groups.end(), key) != groups.end();
 }
 
-std::string_view LastComponent(std::string_view key) {
-  const std::size_t dot = key.rfind('.');
-  return dot == std::string_view::npos ? key : key.substr(dot + 1);
-}
-
-std::string_view Parent(std::string_view key) {
-  const std::size_t dot = key.rfind('.');
-  return dot == std::string_view::npos ? std::string_view() : key.substr(0, dot);
-}
-
 // the direct children of a section, e.g. "bore_diameter, ..., balls.*, support.*" for "tdb"
 std::string ChildrenOf(std::string_view section) {
   std::vector<std::string> children;
@@ -733,30 +723,7 @@ std::string SuggestKey(std::string_view unknown_key) {
     if (kind != StudyKind::kSimulate) candidates.push_back(StudyKindName(kind));
   for (const std::string& key : kSweepKeys) candidates.push_back("sweep." + key);
 
-  const std::string_view last = LastComponent(unknown_key);
-  const std::string_view parent = Parent(unknown_key);
-  std::string best;
-  std::size_t best_distance = std::string::npos;
-  for (const std::string& candidate : candidates) {
-    if (candidate == unknown_key) continue;
-    // over the full dotted key: catches a misspelt section as well ("tbd.width")
-    std::size_t distance = EditDistance(unknown_key, candidate);
-    std::size_t tolerance = Tolerance(unknown_key.size());
-    if (Parent(candidate) == parent) {
-      // over the last component among the keys of the same section
-      const std::size_t local = EditDistance(last, LastComponent(candidate));
-      if (local <= Tolerance(last.size()) && local < distance) distance = local, tolerance = Tolerance(last.size());
-    } else if (last.size() >= 3 && LastComponent(candidate) == last && distance > 1) {
-      // the right name in the wrong section ("tdb.friction" -> "contact.friction")
-      distance = 2;
-      tolerance = 2;
-    }
-    if (distance <= tolerance && distance < best_distance) {
-      best = candidate;
-      best_distance = distance;
-    }
-  }
-  return best;
+  return SuggestDottedKey(unknown_key, candidates);
 }
 
 Study LoadStudyText(std::string_view text, const std::string& source, const std::string& default_name,

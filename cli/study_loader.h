@@ -10,11 +10,11 @@
 #include <cstddef>
 #include <memory>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "cli/input_error.h"
 #include "study/model_keys.h"
 #include "study/study.h"
 
@@ -23,12 +23,6 @@ namespace tdb::cli {
 // The study layer's vocabulary (the typed study, the key registry, units) is the edge's too: every file of the
 // command line reads and writes these types.
 using namespace ::tdb::study;
-
-// Bad input (study file, --set, command line): the message is complete and located; exit status 2.
-class InputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // What a location reads as for the study built into the executable.
 inline constexpr char kEmbeddedStudySource[] = "<embedded default study>";

@@ -10,6 +10,8 @@
 
 namespace tdb::cli {
 
+using namespace ::tdb::study;  // the key registry and the units, throughout this file
+
 // ---- where
 
 std::string Location::Prefix() const {
@@ -247,6 +249,15 @@ void ApplyOverride(YamlNode& node, const std::vector<KeyStep>& steps, const Yaml
         if (child.name == dotted) found = &child;
       if (found) s = last - 1;
     }
+    if (!found && s + 1 < steps.size() && steps[s + 1].is_index()) {
+      // an item of a list the section does not have: most likely a misspelt list
+      std::vector<std::string> names;
+      for (const YamlNode& child : at->children) names.push_back(child.name);
+      const std::string closest = ClosestName(step.name, names);
+      Fail(where, entry,
+           closest.empty() ? fmt::format("no such list: {} is not set", entry)
+                           : fmt::format("no such list; did you mean '{}'?", at->key.empty() ? closest : at->key + "." + closest));
+    }
     if (!found) {
       YamlNode child;
       child.name = step.name;
@@ -300,6 +311,43 @@ std::size_t EditDistance(std::string_view a, std::string_view b) {
 }
 
 std::size_t Tolerance(std::size_t length) { return std::clamp<std::size_t>(length / 4, 1, 3); }
+
+std::string_view LastComponent(std::string_view key) {
+  const std::size_t dot = key.rfind('.');
+  return dot == std::string_view::npos ? key : key.substr(dot + 1);
+}
+
+std::string_view Parent(std::string_view key) {
+  const std::size_t dot = key.rfind('.');
+  return dot == std::string_view::npos ? std::string_view() : key.substr(0, dot);
+}
+
+std::string SuggestDottedKey(std::string_view unknown_key, const std::vector<std::string>& candidates) {
+  const std::string_view last = LastComponent(unknown_key);
+  const std::string_view parent = Parent(unknown_key);
+  std::string best;
+  std::size_t best_distance = std::string::npos;
+  for (const std::string& candidate : candidates) {
+    if (candidate == unknown_key) continue;
+    // over the full dotted key: catches a misspelt section as well ("tbd.width")
+    std::size_t distance = EditDistance(unknown_key, candidate);
+    std::size_t tolerance = Tolerance(unknown_key.size());
+    if (Parent(candidate) == parent) {
+      // over the last component among the keys of the same section
+      const std::size_t local = EditDistance(last, LastComponent(candidate));
+      if (local <= Tolerance(last.size()) && local < distance) distance = local, tolerance = Tolerance(last.size());
+    } else if (last.size() >= 3 && LastComponent(candidate) == last && distance > 1) {
+      // the right name in the wrong section ("tdb.friction" -> "contact.friction")
+      distance = 2;
+      tolerance = 2;
+    }
+    if (distance <= tolerance && distance < best_distance) {
+      best = candidate;
+      best_distance = distance;
+    }
+  }
+  return best;
+}
 
 std::string ClosestName(std::string_view name, const std::vector<std::string>& names) {
   std::string best;
@@ -497,8 +545,10 @@ const KeySpec& NumericModelKey(const YamlNode& node, const ModelKeyUse& use) {
       node.Fail(fmt::format("'{}' is not a model key: the model keys are those of the sections rotor, tdb, "
                             "contact, materials, thermal, environment{}",
                             name, use.simulation ? ", simulation" : ""));
-    const std::string suggestion = SuggestKey(name);
-    if (FindKey(suggestion)) node.Fail(fmt::format("unknown model key '{}'; did you mean '{}'?", name, suggestion));
+    std::vector<std::string> model_keys;
+    for (const KeySpec& key : ModelKeys()) model_keys.push_back(key.key);
+    const std::string suggestion = SuggestDottedKey(name, model_keys);
+    if (!suggestion.empty()) node.Fail(fmt::format("unknown model key '{}'; did you mean '{}'?", name, suggestion));
     node.Fail(fmt::format("unknown model key '{}' (`tdb init` writes every key with its meaning)", name));
   }
   std::string not_numeric;

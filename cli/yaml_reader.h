@@ -15,7 +15,7 @@
 #include <string_view>
 #include <vector>
 
-#include "cli/study_loader.h"
+#include "cli/input_error.h"
 #include "study/model_keys.h"
 #include "study/units.h"
 
@@ -25,6 +25,13 @@ struct Mark;
 }
 
 namespace tdb::cli {
+
+using study::Dimension;
+using study::KeySpec;
+using study::KeyValue;
+using study::NumberWithUnit;
+using study::Range;
+using study::Unit;
 
 // ---- where
 
@@ -122,6 +129,13 @@ std::size_t EditDistance(std::string_view a, std::string_view b);
 std::size_t Tolerance(std::size_t length);
 // the name of `names` that `name` is a misspelling of (the closest), or empty
 std::string ClosestName(std::string_view name, const std::vector<std::string>& names);
+// The candidate closest to a misspelt dotted key, or empty: by edit distance over the whole key (a misspelt
+// section, "tbd.width") and over its last component among the keys of the same section; the right name in the
+// wrong section ("tdb.friction" -> "contact.friction") counts as close.
+std::string SuggestDottedKey(std::string_view unknown_key, const std::vector<std::string>& candidates);
+// "c" and "a.b" of "a.b.c"; "" for a key without a dot
+std::string_view LastComponent(std::string_view key);
+std::string_view Parent(std::string_view key);
 
 // "unknown key; did you mean 'SECTION.X'?", or "unknown key; the keys of 'SECTION' are: A, B, C"
 std::string UnknownKeyMessage(std::string_view section, std::string_view name, const std::vector<std::string>& allowed);

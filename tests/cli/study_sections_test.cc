@@ -345,7 +345,11 @@ TEST(BadSetPath, LocatedAtTheSet) {
        "this study is of kind 'sweep'"},
       // a list the study does not have
       {"study: {kind: sweep}\n", "sweep.parameters[0].count=5",
-       "--set sweep.parameters[0].count=5: sweep.parameters[0]: no such item: sweep.parameters is not set"},
+       "--set sweep.parameters[0].count=5: sweep.parameters: no such list: sweep.parameters is not set"},
+      // a misspelt list
+      {"study: {kind: sweep}\nsweep: {parameters: [{key: rotor.mass, values: [1, 2]}]}\n",
+       "sweep.parameter[0].count=5",
+       "--set sweep.parameter[0].count=5: sweep.parameter: no such list; did you mean 'sweep.parameters'?"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.set);

@@ -12,6 +12,8 @@
 namespace tdb::cli {
 namespace {
 
+using study::FindKey;
+
 YamlNode Tree(const std::string& yaml) { return ReadYamlTree(YAML::Load(yaml), "s.yaml"); }
 
 // the message `f` throws ("(accepted)" when it does not)
@@ -105,7 +107,9 @@ TEST(SetPath, ApplyOverride) {
   EXPECT_EQ(ErrorOf([&] { ApplyOverride(root, SplitKey("s.list[0].a.b", at), one, at); }),
             "--set s.list[1].a=3: s.list[0].a.b: s.list[0].a is '1', not a map: it has no key 'b'");
   EXPECT_EQ(ErrorOf([&] { ApplyOverride(root, SplitKey("s.none[0]", at), one, at); }),
-            "--set s.list[1].a=3: s.none[0]: no such item: s.none is not set");
+            "--set s.list[1].a=3: s.none: no such list: s.none is not set");
+  EXPECT_EQ(ErrorOf([&] { ApplyOverride(root, SplitKey("s.lits[0].a", at), one, at); }),
+            "--set s.list[1].a=3: s.lits: no such list; did you mean 's.list'?");
 }
 
 TEST(Checks, Keys) {
