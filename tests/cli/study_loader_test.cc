@@ -9,25 +9,20 @@
 
 #include "cli/effective_study.h"
 #include "cli/embedded_study.h"
+#include "tests/cli/study_text_support.h"
 
 namespace tdb::cli {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-// The message a study text is rejected with ("(accepted)" when it is not).
-std::string ErrorOf(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
-  try {
-    LoadStudyText(yaml, "s.yaml", "s", overrides);
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(accepted)";
-}
+using tdb_test::ErrorOf;
 
 Study Load(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
-  return LoadStudyText(yaml, "s.yaml", "s", overrides);
+  return tdb_test::LoadStudy(yaml, overrides);
 }
+
+constexpr double kPi = 3.14159265358979323846;
+
+
 
 TEST(StudyLoader, EmptyStudyIsAllDefaults) {
   const Study study = Load("");

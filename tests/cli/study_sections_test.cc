@@ -12,23 +12,17 @@
 
 #include "cli/study_loader.h"
 #include "tests/cli/cli_test_support.h"
+#include "tests/cli/study_text_support.h"
 
 namespace tdb::cli {
 namespace {
+
+using tdb_test::ErrorOf;
 
 using tdb_test::Outcome;
 using tdb_test::Write;
 using ::testing::HasSubstr;
 
-// The message a study text is rejected with ("(accepted)" when it is not).
-std::string ErrorOf(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
-  try {
-    LoadStudyText(yaml, "s.yaml", "s", overrides);
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(accepted)";
-}
 
 // `text` with its first `from` replaced by `to` (which must be there)
 std::string With(std::string text, const std::string& from, const std::string& to) {

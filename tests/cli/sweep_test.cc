@@ -23,6 +23,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/cli/cli_test_support.h"
+#include "tests/cli/study_text_support.h"
 #include <nlohmann/json.hpp>
 
 #include "cli/bench.h"
@@ -37,6 +38,10 @@ extern char** environ;
 
 namespace tdb::cli {
 namespace {
+
+Study Load(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
+  return tdb_test::LoadStudy(yaml, overrides);
+}
 
 namespace fs = std::filesystem;
 using tdb_test::kTdb;
@@ -89,9 +94,6 @@ class Sweep : public tdb_test::FolderTest {
 
 // ---- the study: grid, settings, effective study, errors
 
-Study Load(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
-  return LoadStudyText(yaml, "s.yaml", "s", overrides);
-}
 
 TEST(SweepStudy, RangesListsAndSettings) {
   const Study study = Load(
