@@ -25,6 +25,14 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED)                                                 # SHA-256 of inputs in the report
 
+# scripts/test.sh --sanitize: every target of ours built with AddressSanitizer (and LeakSanitizer) and
+# UndefinedBehaviorSanitizer; a report fails the test that triggered it (-fno-sanitize-recover)
+option(TDB_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(TDB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # warnings on for our own targets only
 function(tdb_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
