@@ -32,6 +32,7 @@ add_library(tdb_cli STATIC
   optimize_study.cc
   progress_bar.cc
   results_writer.cc
+  run_lock.cc
   run_study.cc
   study_loader.cc
   sweep_store.cc

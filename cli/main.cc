@@ -1,11 +1,15 @@
 // The `tdb` command: parses the command line (CLI11 lives in this file only: it costs seconds of compile time
 // per file that includes it), calls the tdb_cli library and prints what it returns. Exit codes (README):
-// 0 success, 2 bad input, 3 the run failed (what was computed is written), 1 internal error.
+// 0 success, 2 bad input, 3 the run failed (what was computed is written), 4 results could not be written,
+// 5 the folder is being written by another run, 130 (143) a single drop interrupted by SIGINT (SIGTERM),
+// 1 internal error.
 #include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstring>
+#include <optional>
 #include <exception>
 #include <filesystem>
 #include <iostream>
@@ -22,6 +26,7 @@
 #include "report/gnuplot.h"
 #include "cli/progress_bar.h"
 #include "report/report.h"
+#include "cli/run_lock.h"
 #include "cli/run_study.h"
 #include "cli/study_loader.h"
 #include "cli/version.h"
@@ -46,6 +51,9 @@ int WriteReport(const std::filesystem::path& folder, bool quiet, bool pdf, int e
     std::cerr << "tdb: report.html not written: " << e.what() << "\n";
   } catch (const report::PdfError& e) {
     std::cerr << "tdb: report.pdf not written: " << e.what() << "\n";
+  } catch (const OutputError& e) {
+    std::cerr << "tdb: could not write results: " << e.what() << "\n";
+    return kExitWriteFailed;
   }
   return exit_code == kExitOk ? kExitInternal : exit_code;
 }
@@ -53,6 +61,8 @@ int WriteReport(const std::filesystem::path& folder, bool quiet, bool pdf, int e
 struct RunArguments {
   std::string study;
   std::string output;
+  bool output_given = false;  // -o was on the command line (-o '' is refused)
+  bool force = false;         // write into a folder of another study
   std::vector<std::string> overrides;
   int threads = 1;
   bool quiet = false;
@@ -77,14 +87,48 @@ void OnInterrupt(int signal_number) {
   ::raise(signal_number);
 }
 
-void SayOnInterrupt(const std::string& message) {
-  interrupt_length = std::min(message.size(), sizeof interrupt_message);
-  std::memcpy(interrupt_message, message.data(), interrupt_length);
+void Install(void (*handler)(int)) {
   struct sigaction action {};
-  action.sa_handler = OnInterrupt;
+  action.sa_handler = handler;
   sigemptyset(&action.sa_mask);
   ::sigaction(SIGINT, &action, nullptr);
   ::sigaction(SIGTERM, &action, nullptr);
+}
+
+void SetInterruptMessage(const std::string& message) {
+  interrupt_length = std::min(message.size(), sizeof interrupt_message);
+  std::memcpy(interrupt_message, message.data(), interrupt_length);
+}
+
+void SayOnInterrupt(const std::string& message) {
+  SetInterruptMessage(message);
+  Install(OnInterrupt);
+}
+
+// A single drop stops cleanly on the first SIGINT or SIGTERM: the handler sets the flag the simulator reads
+// between steps (a lock-free atomic store and write(2) are async-signal-safe) and puts the default action back,
+// so that a second signal ends the process at once.
+static_assert(std::atomic<bool>::is_always_lock_free);
+std::atomic<bool> stop_requested{false};
+volatile sig_atomic_t stop_signal = 0;
+
+void OnStopRequest(int signal_number) {
+  stop_signal = signal_number;
+  stop_requested.store(true, std::memory_order_relaxed);
+  if (::write(STDERR_FILENO, interrupt_message, interrupt_length) < 0) {
+    // nothing to do: the run is stopping anyway
+  }
+  struct sigaction action {};
+  action.sa_handler = SIG_DFL;
+  sigemptyset(&action.sa_mask);
+  ::sigaction(SIGINT, &action, nullptr);
+  ::sigaction(SIGTERM, &action, nullptr);
+}
+
+void StopOnInterrupt(const std::filesystem::path& folder) {
+  SetInterruptMessage("\ntdb: interrupted; writing what was computed to " + folder.string() +
+                      "/ (interrupt again to stop at once)\n");
+  Install(OnStopRequest);
 }
 
 // What SIGINT or SIGTERM says of each kind: where the finished part of the run is kept.
@@ -104,24 +148,64 @@ std::string InterruptMessage(const Study& study, const std::filesystem::path& fo
 }
 
 int Run(const RunArguments& arguments) {
+  if (arguments.output_given && arguments.output.empty()) {
+    std::cerr << "tdb run: -o: the output folder is empty (leave -o out for runs/<study name>/)\n";
+    return kExitBadInput;
+  }
   const Study study = LoadStudyOrDefault(arguments.study, arguments.overrides);
   const std::filesystem::path folder =
-      arguments.output.empty() ? std::filesystem::path("runs") / study.name : std::filesystem::path(arguments.output);
-  if (const std::string message = InterruptMessage(study, folder); !message.empty()) SayOnInterrupt(message);
+      arguments.output_given ? std::filesystem::path(arguments.output) : std::filesystem::path("runs") / study.name;
+  // an -o that names a file is the command line's fault; a folder that cannot be made or written is not (exit 4)
+  std::error_code error;
+  if (std::filesystem::exists(folder, error) && !std::filesystem::is_directory(folder, error)) {
+    std::cerr << "tdb: " << folder.string() << ": cannot create the folder: it exists and is not a folder\n";
+    return kExitBadInput;
+  }
+  CreateFolder(folder);
+  LockHolder holder;
+  const std::optional<FolderLock> lock = FolderLock::Take(folder, CommandLine(), &holder);
+  if (!lock) {
+    std::cerr << "tdb: " << FolderLockedMessage(folder, holder) << "\n";
+    return kExitFolderLocked;
+  }
+  if (!arguments.force) {
+    if (const std::string other = OtherStudyInFolder(folder, study); !other.empty()) {
+      std::cerr << "tdb: " << other << "\n";
+      return kExitBadInput;
+    }
+  }
+  if (study.kind == StudyKind::kSimulate)
+    StopOnInterrupt(folder);
+  else if (const std::string message = InterruptMessage(study, folder); !message.empty())
+    SayOnInterrupt(message);
   // on a terminal, once the run has taken a second
   ProgressBar progress(stderr, !arguments.quiet && ::isatty(STDERR_FILENO) == 1);
   RunStudyOptions options;
   options.threads = arguments.threads;
   options.progress = &progress;
+  options.stop = &stop_requested;
   if (!arguments.quiet) options.say = [](const std::string& line) { std::cerr << line; };
   // bad input found while running (an exception) ends here; a run that ended, well or not, gets its report
-  const RunOutcome outcome = RunStudy(study, folder, options);
+  RunOutcome outcome;
+  try {
+    outcome = RunStudy(study, folder, options);
+  } catch (const OutputError& e) {
+    progress.Finish();
+    std::cerr << "tdb: could not write results: " << e.what() << " (the files written before are kept in "
+              << folder.string() << "/)\n";
+    return kExitWriteFailed;
+  }
   progress.Finish();
   if (!arguments.quiet) std::cout << outcome.brief << "results: " << folder.string() << "/ (" << outcome.files << ")\n";
   if (outcome.status == RunStatus::kRejected) std::cerr << "tdb: " << outcome.problem << "\n";
   if (outcome.status == RunStatus::kFailed)
     std::cerr << "tdb: " << outcome.problem << " (everything computed is in " << folder.string() << "/)\n";
-  const int exit_code = ExitCodeOf(outcome.status);
+  if (outcome.status == RunStatus::kInterrupted)
+    std::cerr << "tdb: " << outcome.problem << "; what was computed is in " << folder.string()
+              << "/ (timeseries.csv, summary.json with status \"interrupted\""
+              << (arguments.no_report ? "" : ", report.html") << ")\n";
+  int exit_code = ExitCodeOf(outcome.status);
+  if (outcome.status == RunStatus::kInterrupted && stop_signal != 0) exit_code = 128 + stop_signal;
   return arguments.no_report ? exit_code : WriteReport(folder, arguments.quiet, arguments.pdf, exit_code);
 }
 
@@ -254,8 +338,11 @@ int Main(int argc, char** argv) {
   app.set_version_flag("--version", VersionLine(), "print the version and git revision, then exit");
   app.require_subcommand(1);
   app.footer(
-      "Exit codes: 0 success; 2 bad input (study, data file, command line); 3 the run failed (what was computed "
-      "is written); 1 internal error.\nRun `tdb COMMAND --help` for the options of a command.");
+      "Exit codes: 0 success; 2 bad input (study, data file, command line, an -o that is not a folder or holds "
+      "another study); 3 the run failed (what was computed is written); 4 results could not be written (the "
+      "files written before are kept); 5 the folder is being written by another tdb run (nothing written); "
+      "130 (143) a single drop interrupted by SIGINT (SIGTERM), what was computed is written; 1 internal "
+      "error.\nRun `tdb COMMAND --help` for the options of a command.");
 
   const std::string set_help =
       "override a study key, validated like the file, e.g. --set tdb.radial_clearance=\"0.3 mm\" (repeatable)";
@@ -270,7 +357,11 @@ int Main(int argc, char** argv) {
   run->add_option("STUDY", run_arguments.study,
                   "study file (YAML); without it, the embedded default study (the design optimization of "
                   "studies/default_design.yaml)");
-  run->add_option("-o,--output", run_arguments.output, "folder for the results (default: runs/<study name>/)");
+  run->add_option("-o,--output", run_arguments.output,
+                  "folder for the results (default: runs/<study name>/); refused while another tdb run writes it, "
+                  "and when it holds another study's results (unless --force)");
+  run->add_flag("--force", run_arguments.force,
+                "write into the -o folder even when it holds the results of another study");
   run->add_option("--set", run_arguments.overrides, set_help)->type_name("KEY=VALUE")->allow_extra_args(false);
   run->add_option("--threads", run_arguments.threads,
                   "worker threads for the cases of a sweep (default: all cores; a single drop uses one)")
@@ -353,6 +444,7 @@ int Main(int argc, char** argv) {
     return status == 0 ? kExitOk : kExitBadInput;
   }
 
+  run_arguments.output_given = run->count("-o") > 0;
   try {
     if (*run) return Run(run_arguments);
     if (*check) return Check(check_study, check_overrides);
@@ -368,9 +460,9 @@ int Main(int argc, char** argv) {
     std::cerr << error.what() << "\n";
     return kExitBadInput;
   } catch (const OutputError& error) {
-    // an output folder that cannot be written is a problem of the command line, not of tdb
-    std::cerr << "tdb: " << error.what() << "\n";
-    return kExitBadInput;
+    // a folder or file that cannot be written (permission, disk full, no such place): not bad input
+    std::cerr << "tdb: could not write results: " << error.what() << "\n";
+    return kExitWriteFailed;
   }
   return kExitInternal;
 }

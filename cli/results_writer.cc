@@ -15,7 +15,10 @@
 namespace tdb::cli {
 std::string SimulationSummaryJson(const Study& study, const SimulationResult& result) {
   Json summary = Json::object();
-  AddSummaryHeader(summary, study, result.ok(), result.message);
+  const char* status = result.ok()                                        ? "ok"
+                       : result.status == SimulationStatus::kInterrupted ? "interrupted"
+                                                                         : "failed";
+  AddSummaryHeaderWithStatus(summary, study, status, result.message);
   summary["end_time_s"] = JsonNumber(result.end_time);
   summary["metrics"] = MetricsJson(result.metrics);
   return summary.dump(2) + "\n";

@@ -16,19 +16,26 @@
 namespace tdb::cli {
 
 // The fields every summary.json opens with: "tool" (version, git), "provenance" (run start date, command
-// line; the report shows them), "study", "kind", "status" ("ok" | "failed") and "message". J is
+// line; the report shows them), "study", "kind", "status" ("ok" | "failed" | "interrupted") and "message". J is
 // nlohmann::json or nlohmann::ordered_json.
 template <class J>
-void AddSummaryHeader(J& summary, const Study& study, bool ok, const std::string& message) {
+void AddSummaryHeaderWithStatus(J& summary, const Study& study, const char* status, const std::string& message) {
   summary["tool"] = {{"version", ToolVersion()}, {"git", GitRevision()}};
   summary["provenance"] = {{"date", RunStartDate()}, {"command_line", CommandLine()}};
   summary["study"] = study.name;
   summary["kind"] = StudyKindName(study.kind);
-  summary["status"] = ok ? "ok" : "failed";
+  summary["status"] = status;
   summary["message"] = message;
 }
 
-// summary.json of a simulate study: tool, study, kind, status, message and the metrics under their contract
+// The same with status "ok" or "failed".
+template <class J>
+void AddSummaryHeader(J& summary, const Study& study, bool ok, const std::string& message) {
+  AddSummaryHeaderWithStatus(summary, study, ok ? "ok" : "failed", message);
+}
+
+// summary.json of a simulate study: tool, study, kind, status ("ok", "failed", or "interrupted" for a drop
+// stopped on request, with the metrics of what was computed), message and the metrics under their contract
 // names (the DropMetrics field names); NaN ("not applicable") is written as null.
 std::string SimulationSummaryJson(const Study& study, const SimulationResult& result);
 
@@ -39,7 +46,8 @@ std::string TimeSeriesCsv(const TimeSeries& series);
 // DIR/study.yaml: the effective study. Written before the run, so that an interrupted run can be repeated.
 void WriteEffectiveStudy(const std::filesystem::path& folder, const Study& study);
 
-// DIR/summary.json and DIR/timeseries.csv. Throws OutputError.
+// DIR/timeseries.csv, then DIR/summary.json. Throws OutputError naming the file that failed; a file written
+// before it is kept.
 void WriteSimulationResults(const std::filesystem::path& folder, const Study& study,
                             const SimulationResult& result);
 

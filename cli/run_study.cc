@@ -1,6 +1,7 @@
 #include "cli/run_study.h"
 
 #include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
 
 #include "cli/atomic_file.h"
 #include "cli/calibrate_run.h"
@@ -17,7 +18,8 @@ namespace cal = tdb::calibration;
 
 RunOutcome RunSimulate(const Study& study, const std::filesystem::path& folder, const RunStudyOptions& options) {
   if (options.progress) options.progress->Start("drop", "drop", 1);
-  const SimulationResult result = Simulate(ResolveDerivedDefaults(study.parameters.model), study.parameters.options);
+  const SimulationResult result =
+      Simulate(ResolveDerivedDefaults(study.parameters.model), study.parameters.options, options.stop);
   if (options.progress) {
     options.progress->Advance();
     options.progress->Finish();
@@ -36,6 +38,10 @@ RunOutcome RunSimulate(const Study& study, const std::filesystem::path& folder, 
     case SimulationStatus::kIntegratorFailure:
       outcome.status = RunStatus::kFailed;
       outcome.problem = "the run failed: " + result.message;
+      break;
+    case SimulationStatus::kInterrupted:
+      outcome.status = RunStatus::kInterrupted;
+      outcome.problem = result.message;
       break;
   }
   return outcome;
@@ -113,6 +119,30 @@ RunOutcome RunStudy(const Study& study, const std::filesystem::path& folder, con
   return outcome;
 }
 
+std::string OtherStudyInFolder(const std::filesystem::path& folder, const Study& study) {
+  const std::filesystem::path file = folder / "study.yaml";
+  std::error_code error;
+  if (!std::filesystem::exists(file, error)) return "";
+  std::string name, kind;
+  try {
+    const YAML::Node root = YAML::LoadFile(file.string());
+    const YAML::Node section = root.IsMap() ? root["study"] : YAML::Node();
+    if (section.IsMap()) {
+      if (section["name"].IsScalar()) name = section["name"].as<std::string>();
+      // the effective study always says its kind; a study file without one is a simulation
+      kind = section["kind"].IsScalar() ? section["kind"].as<std::string>() : "simulate";
+    }
+  } catch (const YAML::Exception&) {
+    name.clear();
+  }
+  if (name.empty())
+    return fmt::format("{} holds a study.yaml that is not a tdb study; use another -o or --force to overwrite",
+                       folder.string());
+  if (name == study.name && kind == StudyKindName(study.kind)) return "";
+  return fmt::format("{} holds the results of study '{}' (kind {}); use another -o or --force to overwrite",
+                     folder.string(), name, kind);
+}
+
 int ExitCodeOf(RunStatus status) {
   switch (status) {
     case RunStatus::kOk:
@@ -121,6 +151,8 @@ int ExitCodeOf(RunStatus status) {
       return kExitBadInput;
     case RunStatus::kFailed:
       return kExitRunFailed;
+    case RunStatus::kInterrupted:
+      return kExitInterrupted;
   }
   return kExitInternal;
 }

@@ -389,11 +389,14 @@ const char* SimulationStatusName(SimulationStatus status) {
       return "invalid_input";
     case SimulationStatus::kIntegratorFailure:
       return "integrator_failure";
+    case SimulationStatus::kInterrupted:
+      return "interrupted";
   }
   return "unknown";
 }
 
-SimulationResult Simulate(const ModelParameters& unresolved, const SimulationOptions& options) {
+SimulationResult Simulate(const ModelParameters& unresolved, const SimulationOptions& options,
+                          const std::atomic<bool>* stop) {
   const auto wall_start = std::chrono::steady_clock::now();
   SimulationResult result;
   const ModelParameters parameters = ResolveDerivedDefaults(unresolved);
@@ -471,6 +474,13 @@ SimulationResult Simulate(const ModelParameters& unresolved, const SimulationOpt
   long events = 0, steps_taken = 0;
   double t = 0;
   while (t < options.duration) {
+    if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
+      result.status = SimulationStatus::kInterrupted;
+      std::ostringstream out;
+      out << "interrupted at t = " << t << " s of " << options.duration << " s";
+      result.message = out.str();
+      break;
+    }
     // the step budget is for the whole run (CVodeSetMaxNumSteps counts within one CVode call only)
     if (steps_taken++ >= options.max_steps) {
       result.status = SimulationStatus::kIntegratorFailure;

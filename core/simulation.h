@@ -3,6 +3,7 @@
 #ifndef TDB_CORE_SIMULATION_H_
 #define TDB_CORE_SIMULATION_H_
 
+#include <atomic>
 #include <string>
 
 #include "core/metrics.h"
@@ -15,8 +16,10 @@ enum class SimulationStatus {
   kOk,
   kInvalidInput,       // FindProblem() found a problem; nothing was integrated
   kIntegratorFailure,  // CVODES gave up; series and metrics hold what was computed up to `end_time`
+  kInterrupted,        // the caller asked it to stop; series and metrics hold what was computed up to `end_time`
 };
-const char* SimulationStatusName(SimulationStatus status);  // "ok", "invalid_input", "integrator_failure"
+// "ok", "invalid_input", "integrator_failure", "interrupted"
+const char* SimulationStatusName(SimulationStatus status);
 
 struct SimulationResult {
   SimulationStatus status = SimulationStatus::kOk;
@@ -28,7 +31,11 @@ struct SimulationResult {
   std::string BriefReport() const;  // a few lines for a terminal: status, headline metrics, solver statistics
 };
 
-SimulationResult Simulate(const ModelParameters& model, const SimulationOptions& options);
+// `stop` (may be null) is read between integrator steps: once it is true, the drop ends there with status
+// kInterrupted and what was computed so far (the caller sets it, e.g. from a signal handler; the core sees no
+// signals). A run that is never stopped gives the same result as one without `stop`.
+SimulationResult Simulate(const ModelParameters& model, const SimulationOptions& options,
+                          const std::atomic<bool>* stop = nullptr);
 
 }  // namespace tdb
 
