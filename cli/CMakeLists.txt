@@ -35,6 +35,7 @@ add_library(tdb_cli STATIC
   run_study.cc
   study_loader.cc
   sweep_store.cc
+  text_input.cc
   version.cc
   yaml_reader.cc
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_study.cc)

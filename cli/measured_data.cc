@@ -1,17 +1,13 @@
 #include "cli/measured_data.h"
 
-#include <cerrno>
 #include <cmath>
 #include <cctype>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 
 #include "cli/csv.h"
 #include "cli/input_error.h"
+#include "cli/text_input.h"
 #include "study/model_keys.h"
 
 namespace tdb::cli {
@@ -46,16 +42,20 @@ std::string Names(const std::vector<std::string>& names) {
 }  // namespace
 
 CsvTable ReadCsvTable(const std::string& path) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) throw InputError(path + ": cannot open: Is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open: " + std::strerror(errno));
+  const std::string file = ReadBoundedFile(path, kMaxRecordingFileBytes, "a recording");
+  // UTF-8 throughout; a byte-order mark at the start (spreadsheets write one) is not part of the first name
+  const std::string_view text = WithoutByteOrderMark(file);
+  CheckUtf8(text, path);
   CsvTable table;
   table.path = path;
   std::string line;
   int number = 0;
   bool have_header = false;
-  while (std::getline(in, line)) {
+  for (std::size_t begin = 0; begin < text.size();) {
+    const std::size_t newline = text.find('\n', begin);
+    const std::size_t end = newline == std::string_view::npos ? text.size() : newline;
+    line.assign(text.substr(begin, end - begin));
+    begin = end + 1;
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const std::string trimmed = Trim(line);
@@ -107,10 +107,12 @@ CsvTable ReadCsvTable(const std::string& path) {
     }
     table.row_lines.push_back(number);
   }
-  if (in.bad()) throw InputError(path + ": cannot read: " + std::strerror(errno));
   if (!have_header) Fail(path, std::max(number, 1), 1, "no header: expected a line of column names");
   if (table.columns.empty() || table.columns[0].empty())
     Fail(path, table.header_line, 1, "no data rows after the header");
+  if (table.columns[0].size() < 2)
+    Fail(path, table.row_lines[0], 1,
+         "needs at least two data rows (a recording is samples at two times or more); the file has one");
   return table;
 }
 

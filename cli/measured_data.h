@@ -26,8 +26,10 @@ struct CsvTable {
   std::vector<int> row_lines;                // 1-based line of each row
 };
 
-// Reads `path`; throws InputError on a missing file, an empty header, a duplicate name, a row with too few or
-// too many cells, a cell that is not a number (row and column named), NaN or infinity.
+// Reads `path`; throws InputError on a missing file, one that is not a regular file or above
+// kMaxRecordingFileBytes (cli/text_input.h), a byte that is not UTF-8 (a byte-order mark at the start is
+// skipped), an empty header, a duplicate name, a row with too few or too many cells, a cell that is not a number
+// (row and column named), NaN or infinity, fewer than two data rows.
 CsvTable ReadCsvTable(const std::string& path);
 
 // The dimension a measured channel has (x, y, z, orbit_radius: length; *_speed: angular speed; *_force: force;

@@ -36,6 +36,31 @@ Location Locate(const std::map<std::string, Location>& where, std::string path, 
   return fallback;
 }
 
+// A metric that is a category (whirl_state), a 0/1 indicator (is_<state>, thermal_runaway) or a count of the
+// solver's: steps, not a slope, so an optimizer cannot descend it. It may be a constraint, not an objective term.
+bool IsContinuousMetric(const std::string& name) {
+  if (name == "whirl_state" || name == "thermal_runaway" || name.rfind("is_", 0) == 0) return false;
+  if (name == "solver.steps" || name == "solver.rhs_evaluations" || name == "solver.events") return false;
+  return true;
+}
+
+// An objective term's metric: a known metric that is not continuous is refused with the ones that may be terms
+// (an unknown one is left to the library's check, which suggests a name).
+void CheckObjectiveMetric(const YamlNode& metric) {
+  const std::string name = Text(metric);
+  const std::vector<std::string> names = optim::DesignMetricNames();
+  if (std::find(names.begin(), names.end(), name) == names.end() || IsContinuousMetric(name)) return;
+  std::vector<std::string> allowed;
+  for (const std::string& candidate : names)
+    if (IsContinuousMetric(candidate)) allowed.push_back(candidate);
+  const char* what = name == "whirl_state"                 ? "a category (the index of a whirl state)"
+                     : name.rfind("solver.", 0) == 0       ? "a count of the solver's"
+                                                           : "a 0/1 indicator";
+  metric.Fail(fmt::format("'{}' is {}, not a continuous quantity to minimize: it may be a constraint (e.g. {{metric: "
+                          "{}, max: 0}}), not an objective term; the objective takes: {}",
+                          name, what, name, Join(allowed)));
+}
+
 std::vector<std::string> AggregationNames(std::initializer_list<optim::Aggregation> aggregations) {
   std::vector<std::string> names;
   for (const optim::Aggregation a : aggregations) names.push_back(optim::AggregationName(a));
@@ -142,6 +167,7 @@ OptimizeDefinition ParseOptimizeSection(const YamlNode& section, const StudyPara
   if (const YamlNode* metric = objective.Find("metric")) {
     OptimizeTermDef term;
     term.metric = Text(*metric);
+    CheckObjectiveMetric(*metric);
     note("objective.terms[0].metric", metric);
     d.terms.push_back(term);
   }
@@ -153,6 +179,7 @@ OptimizeDefinition ParseOptimizeSection(const YamlNode& section, const StudyPara
       note(path, &t);
       OptimizeTermDef term;
       term.metric = Text(t.Get("metric"));
+      CheckObjectiveMetric(t.Get("metric"));
       note(path + ".metric", &t.Get("metric"));
       if (const YamlNode* weight = t.Find("weight")) {
         term.weight = Quantity(*weight, Dimension::kDimensionless);

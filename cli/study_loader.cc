@@ -1,15 +1,11 @@
 #include "cli/study_loader.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <optional>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -17,6 +13,7 @@
 #include "cli/calibrate_section.h"
 #include "cli/embedded_study.h"
 #include "cli/optimize_study.h"
+#include "cli/text_input.h"
 #include "cli/yaml_reader.h"
 #include "study/units.h"
 
@@ -200,6 +197,13 @@ Override ParseOverride(const std::string& text, const std::string& source) {
   if (equals == std::string::npos || key.empty())
     throw InputError(fmt::format("--set {}: expected KEY=VALUE, e.g. --set tdb.radial_clearance=\"0.3 mm\"", text));
   const std::string value_text = text.substr(equals + 1);
+  if (const std::size_t bad = FindInvalidUtf8(text); bad != std::string::npos) {
+    const auto byte = static_cast<unsigned char>(text[bad]);
+    if (bad > equals)  // in the value: the key is readable
+      throw InputError(fmt::format("--set {}=...: {}: not UTF-8: byte 0x{:02X} (byte {} of the value)", key, key,
+                                   byte, bad - equals));
+    throw InputError(fmt::format("--set: not UTF-8: byte 0x{:02X} (byte {} of KEY=VALUE)", byte, bad + 1));
+  }
   const Location location = SetLocation(source, text);
   Override result;
   Entry& entry = result.entry;
@@ -323,6 +327,102 @@ const Entry* Decisive(const Collected& collected, std::string_view key) {
     }
   }
   Fail(top, problem.key, fmt::format("{} (the default)", problem.message));
+}
+
+// ---- the derived defaults
+
+// A derived default (an empty optional that ResolveDerivedDefaults fills in) that comes out degenerate from values
+// that each pass their own checks: a ball modulus of 4.9e-324 Pa makes the Hertz constant 0, a ring conductivity
+// of 1e308 W/(m*K) makes a heat split NaN. The run would refuse it unlocated; the loader points at the input.
+struct DerivedProblem {
+  std::string key;                  // the derived key, e.g. "tdb.balls.hertz_constant"
+  std::string value;                // as resolved, with its SI unit: "0 N/m^1.5", "nan"
+  std::string rule;                 // "finite and > 0"
+  std::vector<std::string> inputs;  // the keys it is derived from (core/parameters.cc ResolveDerivedDefaults)
+};
+
+std::vector<std::string> MaterialInputs(const std::string& body) {
+  return {body + ".thermal_conductivity", body + ".density", body + ".specific_heat"};
+}
+
+std::vector<std::string> Concatenated(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// Each derived default of `model` resolved and checked: finite and > 0, a heat split finite and in [0, 1]. A key
+// the study gives is not looked at (FindProblem checks it).
+std::optional<DerivedProblem> FindDerivedProblem(const ModelParameters& model) {
+  struct Derivation {
+    const char* key;
+    bool fraction;  // a heat split: in [0, 1]; else > 0
+    std::vector<std::string> inputs;
+  };
+  static const Derivation derivations[] = {
+      {"tdb.inner_ring_inertia", false, {"tdb.inner_ring_mass", "tdb.end_face_outer_diameter", "tdb.bore_diameter"}},
+      {"tdb.balls.static_load_rating",
+       false,
+       {"tdb.balls.diameter", "tdb.balls.count", "tdb.balls.contact_angle", "tdb.pitch_diameter"}},
+      {"tdb.balls.hertz_constant",
+       false,
+       {"materials.ball.elastic_modulus", "materials.ring.elastic_modulus", "materials.ball.poisson_ratio",
+        "materials.ring.poisson_ratio", "tdb.balls.diameter", "tdb.balls.count"}},
+      {"contact.radial.kappa", false, {"contact.kappa"}},
+      {"contact.axial.kappa", false, {"contact.kappa"}},
+      {"thermal.rubbing_heat_to_ring", true,
+       Concatenated(MaterialInputs("materials.ring"), MaterialInputs("materials.rotor"))},
+      {"thermal.bearing_heat_to_balls", true,
+       Concatenated(MaterialInputs("materials.ball"), MaterialInputs("materials.ring"))},
+  };
+  const StudyParameters given{model, {}};
+  const StudyParameters resolved{ResolveDerivedDefaults(model), {}};
+  for (const Derivation& derivation : derivations) {
+    const KeySpec* spec = FindKey(derivation.key);
+    if (!spec || spec->get(given)) continue;  // given: not derived
+    const double value = spec->get(resolved).value_or(std::numeric_limits<double>::quiet_NaN());
+    // kappa may be 0 (no damping), the others must be positive
+    const bool zero_ok = derivation.fraction || spec->range.Contains(0.0);
+    const bool ok = std::isfinite(value) && (derivation.fraction ? value >= 0 && value <= 1
+                                             : zero_ok               ? value >= 0
+                                                                     : value > 0);
+    if (ok) continue;
+    return DerivedProblem{derivation.key,
+                          std::isnan(value) ? "NaN" : std::isfinite(value) ? WithSiUnit(*spec, value) : FormatNumber(value),
+                          derivation.fraction ? "finite and in [0, 1]" : zero_ok ? "finite and >= 0" : "finite and > 0",
+                          derivation.inputs};
+  }
+  return std::nullopt;
+}
+
+std::string DerivedMessage(const DerivedProblem& problem) {
+  return fmt::format("makes the derived {} come out {} (it must be {}; it derives from {}): change this value, or "
+                     "set {}",
+                     problem.key, problem.value, problem.rule, Join(problem.inputs), problem.key);
+}
+
+// Points a degenerate derived default at the input that makes it so: of the inputs the study sets, the first
+// whose default would mend it, else the first set; the derived key's section when the study sets none.
+[[noreturn]] void FailDerived(const Collected& collected, const std::string& source, const StudyParameters& parameters,
+                              const DerivedProblem& problem) {
+  const Entry* blamed = nullptr;
+  for (const std::string& input : problem.inputs) {
+    const Entry* entry = Decisive(collected, input);
+    if (!entry) continue;
+    if (!blamed) blamed = entry;
+    const KeySpec* spec = FindKey(input);
+    if (!spec) continue;
+    StudyParameters mended = parameters;
+    spec->set(mended, spec->Default());
+    const std::optional<DerivedProblem> after = FindDerivedProblem(mended.model);
+    if (!after || after->key != problem.key) {
+      blamed = entry;
+      break;
+    }
+  }
+  if (blamed) Fail(blamed->where, blamed->key, DerivedMessage(problem));
+  FailProblem(collected, source,
+              ParameterProblem{problem.key, fmt::format("comes out {} from the defaults (it must be {})", problem.value,
+                                                        problem.rule)});
 }
 
 // A stiffness written as N/m (or N/m^1.5) says which exponent the writer had in mind; a different exponent
@@ -578,6 +678,10 @@ SweepDefinition ParseSweep(const Collected& collected, const Location& kind_loca
       }
       std::optional<ParameterProblem> problem = FindProblem(parameters_of_case.model);
       if (!problem) problem = FindProblem(parameters_of_case.options);
+      if (!problem)
+        if (const auto derived = FindDerivedProblem(parameters_of_case.model))
+          problem = ParameterProblem{derived->key, fmt::format("comes out {} (it must be {}; it derives from {})",
+                                                                derived->value, derived->rule, Join(derived->inputs))};
       if (!problem) continue;
       std::size_t culprit = 0;
       for (std::size_t k = 0; k < parsed.size(); ++k)
@@ -594,14 +698,14 @@ SweepDefinition ParseSweep(const Collected& collected, const Location& kind_loca
   return sweep;
 }
 
-Study Validate(const YAML::Node& yaml, const std::string& source, const std::string& default_name,
-               const std::vector<std::string>& texts) {
+Study Validate(const YAML::Node& yaml, std::string_view yaml_text, const std::string& source,
+               const std::string& default_name, const std::vector<std::string>& texts) {
   // syntax of the overrides (the file's syntax was checked when it was parsed)
   std::vector<Override> overrides;
   for (const std::string& text : texts) overrides.push_back(ParseOverride(text, source));
 
   // keys
-  const YamlNode root = ReadYamlTree(yaml, source);
+  const YamlNode root = ReadYamlTree(yaml, source, yaml_text);
   Collected collected;
   if (root.IsMap()) {
     Flatten(root, &collected);
@@ -703,6 +807,8 @@ Study Validate(const YAML::Node& yaml, const std::string& source, const std::str
   CheckStiffnessUnits(collected, study.parameters);
   if (auto problem = FindProblem(study.parameters.model)) FailProblem(collected, source, *problem);
   if (auto problem = FindProblem(study.parameters.options)) FailProblem(collected, source, *problem);
+  if (auto problem = FindDerivedProblem(study.parameters.model))
+    FailDerived(collected, source, study.parameters, *problem);
 
   // the section of the kind (a sweep's values are values of model keys; each case is checked as a study of its
   // own)
@@ -726,16 +832,26 @@ std::string SuggestKey(std::string_view unknown_key) {
   return SuggestDottedKey(unknown_key, candidates);
 }
 
-Study LoadStudyText(std::string_view text, const std::string& source, const std::string& default_name,
+Study LoadStudyText(std::string_view file_text, const std::string& source, const std::string& default_name,
                     const std::vector<std::string>& overrides) {
+  // UTF-8 throughout (a byte-order mark at the start is dropped): a stray byte would reach the JSON of a run
+  const std::string text(WithoutByteOrderMark(file_text));
+  CheckUtf8(text, source);
   YAML::Node root;
   try {
-    root = YAML::Load(std::string(text));
+    root = YAML::Load(text);
   } catch (const YAML::Exception& error) {
     throw InputError(fmt::format("{}: YAML syntax error: {}", MarkLocation(source, error.mark).Prefix(), error.msg));
   }
+  // a file with nothing in it is a mistake (a truncated copy, the wrong file), not a request for the defaults
+  if (root.IsNull() || (root.IsMap() && root.size() == 0))
+    throw InputError(fmt::format("{}:1:1: the study is empty: it sets no key{}; a study sets at least study.kind "
+                                 "(`tdb init` writes one with every key)",
+                                 source, text.find_first_not_of(" \t\r\n") == std::string::npos
+                                             ? ""
+                                             : " (only comments, or an empty document)"));
   try {
-    return Validate(root, source, default_name, overrides);
+    return Validate(root, text, source, default_name, overrides);
   } catch (const YAML::Exception& error) {
     // yaml-cpp may still complain while the tree is walked (e.g. an alias it cannot follow)
     throw InputError(fmt::format("{}: YAML error: {}", MarkLocation(source, error.mark).Prefix(), error.msg));
@@ -743,14 +859,8 @@ Study LoadStudyText(std::string_view text, const std::string& source, const std:
 }
 
 Study LoadStudyFile(const std::string& path, const std::vector<std::string>& overrides) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) throw InputError(path + ": cannot open: Is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open: " + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": cannot read: " + std::strerror(errno));
-  return LoadStudyText(text.str(), path, std::filesystem::path(path).stem().string(), overrides);
+  const std::string text = ReadBoundedFile(path, kMaxStudyFileBytes, "a study file");
+  return LoadStudyText(text, path, std::filesystem::path(path).stem().string(), overrides);
 }
 
 Study LoadEmbeddedDefaultStudy(const std::vector<std::string>& overrides) {

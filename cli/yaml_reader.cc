@@ -65,10 +65,44 @@ namespace {
 constexpr std::size_t kMaxNodes = 200000;
 constexpr int kMaxDepth = 100;
 
+// Whether the quoted scalar that starts at text[start] (a " or a ') is closed before the end of the text:
+// in double quotes a backslash escapes the next character (\"), in single quotes a quote is doubled ('').
+bool QuoteIsClosed(std::string_view text, std::size_t start) {
+  const char quote = text[start];
+  for (std::size_t i = start + 1; i < text.size(); ++i) {
+    if (quote == '"' && text[i] == '\\') {
+      ++i;
+    } else if (text[i] == quote) {
+      if (quote == '\'' && i + 1 < text.size() && text[i + 1] == '\'') {
+        ++i;
+      } else {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
 struct TreeBuilder {
   std::string source;
   const Location* set = nullptr;  // a --set value: every node is at the override
   std::size_t count = 0;
+  std::string_view text;  // the document as parsed (empty: not known)
+
+  // yaml-cpp reads a quoted scalar that is never closed to the end of the document: every later key would
+  // vanish into it. Refused at the opening quote.
+  void CheckQuote(const YAML::Node& scalar, const Location& where, std::string_view key) const {
+    if (text.empty() || set) return;
+    const YAML::Mark mark = scalar.Mark();
+    if (mark.pos < 0 || static_cast<std::size_t>(mark.pos) >= text.size()) return;
+    const auto start = static_cast<std::size_t>(mark.pos);
+    if (text[start] != '"' && text[start] != '\'') return;
+    if (QuoteIsClosed(text, start)) return;
+    ::tdb::cli::Fail(where, key.empty() ? "study file" : key,
+                     fmt::format("the quoted value is not closed: no closing {0} before the end of the file (the "
+                                 "rest of the file would be part of the value); close it with {0}",
+                                 text[start]));
+  }
 
   Location At(const YAML::Mark& mark, const Location& fallback) const {
     if (set) return *set;
@@ -89,6 +123,7 @@ struct TreeBuilder {
                        fmt::format("the document has more than {} values (aliases that expand into each other?)",
                                    kMaxNodes));
     if (yaml.IsScalar()) {
+      CheckQuote(yaml, out.where, out.key);
       out.type = YamlNode::Type::kScalar;
       out.text = yaml.Scalar();
     } else if (yaml.IsMap()) {
@@ -102,6 +137,7 @@ struct TreeBuilder {
         child.name = it->first.Scalar();
         child.key = out.key.empty() ? child.name : out.key + "." + child.name;
         child.key_where = key_where;
+        CheckQuote(it->first, key_where, child.key);
         Build(it->second, child, key_where, depth + 1);
         out.children.push_back(std::move(child));
       }
@@ -122,8 +158,8 @@ struct TreeBuilder {
 
 }  // namespace
 
-YamlNode ReadYamlTree(const YAML::Node& root, const std::string& source) {
-  TreeBuilder builder{source};
+YamlNode ReadYamlTree(const YAML::Node& root, const std::string& source, std::string_view text) {
+  TreeBuilder builder{source, nullptr, 0, text};
   YamlNode tree;
   Location top;
   top.source = source;
@@ -134,7 +170,7 @@ YamlNode ReadYamlTree(const YAML::Node& root, const std::string& source) {
 }
 
 YamlNode ReadSetValue(const YAML::Node& value, const std::string& key, const Location& where) {
-  TreeBuilder builder{where.source, &where};
+  TreeBuilder builder{where.source, &where, 0, {}};
   YamlNode tree;
   tree.key = key;
   tree.key_where = where;

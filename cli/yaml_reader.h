@@ -86,8 +86,11 @@ struct YamlNode {
 };
 
 // The tree of a YAML document read from `source`. InputError for a key that is not a plain name and for
-// nesting deeper than 100 levels (an alias that contains itself).
-YamlNode ReadYamlTree(const YAML::Node& root, const std::string& source);
+// nesting deeper than 100 levels (an alias that contains itself). With `text`, the document as it was parsed, a
+// quoted key or value that is not closed before the end of the text (yaml-cpp takes the rest of the file into
+// it) is refused at its opening quote: "KEY: the quoted value is not closed: no closing \" before the end of the
+// file ...".
+YamlNode ReadYamlTree(const YAML::Node& root, const std::string& source, std::string_view text = {});
 
 // The value of a --set override as a tree named `key`, every node located at `where`.
 YamlNode ReadSetValue(const YAML::Node& value, const std::string& key, const Location& where);

@@ -22,10 +22,14 @@ Study Load(const std::string& yaml, const std::vector<std::string>& overrides = 
 
 constexpr double kPi = 3.14159265358979323846;
 
+// a study that sets no key (an empty file is refused): what the --set tests start from
+constexpr char kNoKeys[] = "rotor:\n";
 
 
-TEST(StudyLoader, EmptyStudyIsAllDefaults) {
-  const Study study = Load("");
+
+// an empty file is refused (tests/cli/input_refusal_test.cc); a study of empty sections is all defaults
+TEST(StudyLoader, EmptySectionsAreAllDefaults) {
+  const Study study = Load("study:\nrotor:\n");
   EXPECT_EQ(study.name, "s");
   EXPECT_EQ(study.kind, StudyKind::kSimulate);
   EXPECT_TRUE(SameParameters(study.parameters, StudyParameters{}));
@@ -242,29 +246,29 @@ TEST(StudyLoaderErrors, RunawayTemperatureNotAboveTheAmbient) {
 // ---- --set
 
 TEST(StudyLoaderErrors, BadSetKey) {
-  EXPECT_EQ(ErrorOf("", {"tdb.radial_clearence=0.3 mm"}),
+  EXPECT_EQ(ErrorOf(kNoKeys, {"tdb.radial_clearence=0.3 mm"}),
             "--set tdb.radial_clearence=0.3 mm: tdb.radial_clearence: unknown key; did you mean "
             "'tdb.radial_clearance'?");
-  EXPECT_EQ(ErrorOf("", {"tdb"}), "--set tdb: expected KEY=VALUE, e.g. --set tdb.radial_clearance=\"0.3 mm\"");
-  EXPECT_EQ(ErrorOf("", {"tdb.balls=3"}),
+  EXPECT_EQ(ErrorOf(kNoKeys, {"tdb"}), "--set tdb: expected KEY=VALUE, e.g. --set tdb.radial_clearance=\"0.3 mm\"");
+  EXPECT_EQ(ErrorOf(kNoKeys, {"tdb.balls=3"}),
             "--set tdb.balls=3: tdb.balls: is a section, not a key; set one of its keys: radial_stiffness, "
             "radial_damping, axial_stiffness, axial_damping, count, diameter, contact_angle, static_load_rating, "
             "hertz_constant");
-  EXPECT_EQ(ErrorOf("", {"sweep.cases=3"}),
+  EXPECT_EQ(ErrorOf(kNoKeys, {"sweep.cases=3"}),
             "--set sweep.cases=3: sweep.cases: unknown key; the keys of 'sweep' are: parameters, "
             "limit_speed_tolerance, spectrum_max_frequency");
 }
 
 TEST(StudyLoaderErrors, BadSetValue) {
-  EXPECT_EQ(ErrorOf("", {"tdb.radial_clearance=-0.3 mm"}),
+  EXPECT_EQ(ErrorOf(kNoKeys, {"tdb.radial_clearance=-0.3 mm"}),
             "--set tdb.radial_clearance=-0.3 mm: tdb.radial_clearance: must be > 0, got -0.0003 m (written as "
             "'-0.3 mm')");
-  EXPECT_EQ(ErrorOf("", {"rotor.drop_speed=fast"}),
+  EXPECT_EQ(ErrorOf(kNoKeys, {"rotor.drop_speed=fast"}),
             "--set rotor.drop_speed=fast: rotor.drop_speed: expected a number in rad/s or a string '<number> "
             "<unit>' (rad/s, rpm, r/min, Hz); got 'fast'");
-  EXPECT_EQ(ErrorOf("", {"rotor.mass=[1"}),
+  EXPECT_EQ(ErrorOf(kNoKeys, {"rotor.mass=[1"}),
             "--set rotor.mass=[1: rotor.mass: cannot read the value: end of sequence flow not found");
-  EXPECT_EQ(ErrorOf("", {"study.kind=sweep"}),
+  EXPECT_EQ(ErrorOf(kNoKeys, {"study.kind=sweep"}),
             "--set study.kind=sweep: study.kind: a sweep needs a sweep section: the keys it varies, e.g. sweep: "
             "{parameters: [{key: rotor.drop_speed, from: 1000 rpm, to: 8000 rpm, count: 15}]}");
   // the override wins over the file, and the cross-field rule points at it
@@ -322,7 +326,7 @@ TEST(EffectiveStudy, EmbeddedDefaultStudyRoundTrips) {
 }
 
 TEST(EffectiveStudy, EveryKeyWithUnitAndDerivedMarks) {
-  const std::string text = EffectiveStudyYaml(Load(""));
+  const std::string text = EffectiveStudyYaml(Load(kNoKeys));
   for (const KeySpec& spec : ModelKeys()) {
     const std::string last = spec.key.substr(spec.key.rfind('.') + 1);
     EXPECT_NE(text.find(" " + last + ": "), std::string::npos) << spec.key;

@@ -353,7 +353,7 @@ TEST(BadSetPath, LocatedAtTheSet) {
 
 TEST(BadSetPath, ModelKeysAreAsBefore) {
   // a model key with an index is an unknown key of its section, as any misspelt model key
-  EXPECT_EQ(ErrorOf("", {"tdb.balls[0].count=3"}),
+  EXPECT_EQ(ErrorOf("rotor:\n", {"tdb.balls[0].count=3"}),
             "--set tdb.balls[0].count=3: tdb.balls[0].count: unknown key; did you mean 'tdb.balls.count'?");
 }
 

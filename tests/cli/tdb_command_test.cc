@@ -128,16 +128,19 @@ TEST_F(TdbCommand, BadStudiesAreLocated) {
       {"sweep without its section", "study:\n  kind: sweep\n", {},
        "s.yaml:2:9: study.kind: a sweep needs a sweep section: the keys it varies, e.g. sweep: {parameters: [{key: "
        "rotor.drop_speed, from: 1000 rpm, to: 8000 rpm, count: 15}]}"},
-      {"bad --set key", "", {"tdb.radial_clearence=0.3 mm"},
+      {"empty study", "# nothing yet\n", {},
+       "s.yaml:1:1: the study is empty: it sets no key (only comments, or an empty document); a study sets at least "
+       "study.kind (`tdb init` writes one with every key)"},
+      {"bad --set key", "rotor:\n", {"tdb.radial_clearence=0.3 mm"},
        "--set tdb.radial_clearence=0.3 mm: tdb.radial_clearence: unknown key; did you mean "
        "'tdb.radial_clearance'?"},
-      {"bad --set value", "", {"tdb.radial_clearance=-0.3 mm"},
+      {"bad --set value", "rotor:\n", {"tdb.radial_clearance=-0.3 mm"},
        "--set tdb.radial_clearance=-0.3 mm: tdb.radial_clearance: must be > 0, got -0.0003 m (written as "
        "'-0.3 mm')"},
-      {"bad --set unit", "", {"rotor.drop_speed=3000 rpn"},
+      {"bad --set unit", "rotor:\n", {"rotor.drop_speed=3000 rpn"},
        "--set rotor.drop_speed=3000 rpn: rotor.drop_speed: unknown unit 'rpn'; rotor.drop_speed is an angular "
        "speed: use rad/s, rpm, r/min, Hz (or a bare number in rad/s)"},
-      {"--set without =", "", {"rotor.mass"},
+      {"--set without =", "rotor:\n", {"rotor.mass"},
        "--set rotor.mass: expected KEY=VALUE, e.g. --set tdb.radial_clearance=\"0.3 mm\""},
   };
   for (const BadStudy& c : cases) {
