@@ -3,8 +3,11 @@
 #ifndef TDB_TESTS_CLI_CLI_TEST_SUPPORT_H_
 #define TDB_TESTS_CLI_CLI_TEST_SUPPORT_H_
 
+#include <fcntl.h>
+#include <spawn.h>
 #include <stdlib.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +17,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+
+extern char** environ;
 
 namespace tdb_test {
 
@@ -64,6 +69,22 @@ inline Outcome RunProgram(const std::filesystem::path& folder, const std::string
 // runs `tdb ARGS...` (the one just built) in `folder`
 inline Outcome RunTdb(const std::filesystem::path& folder, const std::vector<std::string>& args) {
   return RunProgram(folder, kTdb, args);
+}
+
+// Starts `args` (args[0] the program's path) without waiting for it, stdout to /dev/null and stderr to
+// `output`; its pid, or -1.
+inline pid_t Spawn(const std::vector<std::string>& args, const std::filesystem::path& output) {
+  std::vector<char*> argv;
+  for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) != 0) pid = -1;
+  posix_spawn_file_actions_destroy(&actions);
+  return pid;
 }
 
 // A test with a fresh folder of its own (dir_, removed afterwards) and `tdb` run in it.

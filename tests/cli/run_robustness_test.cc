@@ -23,9 +23,10 @@
 #include "cli/run_lock.h"
 #include "tests/cli/cli_test_support.h"
 
-extern char** environ;
 
 namespace {
+
+using tdb_test::Spawn;
 
 namespace fs = std::filesystem;
 using tdb_test::kTdb;
@@ -51,20 +52,6 @@ class RunRobustness : public tdb_test::FolderTest {
   }
 };
 
-// the built tdb with `args`, stdout to /dev/null and stderr to `output`; its pid
-pid_t Spawn(const std::vector<std::string>& args, const fs::path& output) {
-  std::vector<char*> argv;
-  for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  if (posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) != 0) pid = -1;
-  posix_spawn_file_actions_destroy(&actions);
-  return pid;
-}
 
 bool WaitFor(const fs::path& file) {
   const auto start = std::chrono::steady_clock::now();

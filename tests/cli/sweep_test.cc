@@ -34,10 +34,11 @@
 #include "cli/sweep_store.h"
 #include "study/sweep.h"
 
-extern char** environ;
 
 namespace tdb::cli {
 namespace {
+
+using tdb_test::Spawn;
 
 Study Load(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
   return tdb_test::LoadStudy(yaml, overrides);
@@ -431,19 +432,6 @@ TEST_F(Sweep, ResumeReusesFinishedCasesAndRecomputesChangedOnes) {
   EXPECT_EQ(CasesCounts(o.out).computed, 1);
 }
 
-pid_t Spawn(const std::vector<std::string>& args, const fs::path& output) {
-  std::vector<char*> argv;
-  for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  if (posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) != 0) pid = -1;
-  posix_spawn_file_actions_destroy(&actions);
-  return pid;
-}
 
 int FinishedCases(const fs::path& cases) {
   int finished = 0;
