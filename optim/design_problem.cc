@@ -221,7 +221,8 @@ std::optional<ParameterProblem> FindProblem(const DesignProblem& problem) {
 
 std::optional<SimulationStatus> SimulationStatusFromName(const std::string& name) {
   for (SimulationStatus status :
-       {SimulationStatus::kOk, SimulationStatus::kInvalidInput, SimulationStatus::kIntegratorFailure})
+       {SimulationStatus::kOk, SimulationStatus::kInvalidInput, SimulationStatus::kIntegratorFailure,
+        SimulationStatus::kInterrupted})
     if (name == SimulationStatusName(status)) return status;
   return std::nullopt;
 }
