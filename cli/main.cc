@@ -5,6 +5,9 @@
 // interrupted by SIGINT (SIGTERM), 1 internal error.
 #include <signal.h>
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <algorithm>
 #include <atomic>
@@ -581,10 +584,24 @@ int Main(int argc, char** argv) {
   return kExitInternal;
 }
 
+// Sweeps, optimizations, calibrations and benchmarks run thousands of drops in one process, each of which
+// allocates its time series (a 1 s drop at 0.1 ms: 45 channels of 80 kB) and frees it at the end. glibc returns
+// freed memory at the top of the heap to the kernel beyond 128 kB (and maps blocks of 128 kB or more on their
+// own), so the next drop faults every page back in: on the shared Debian 12 machine a tenth of a 1 s drop's
+// wall time went to those page faults (`perf record`: exc_page_fault under DropRecorder::AppendRow). Kept in the
+// process instead, the memory of one drop serves the next; what a process holds stays that of its largest drops.
+void KeepFreedMemoryForTheNextDrop() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);   // blocks below 32 MB (glibc's largest) from the heap, reused
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);  // the heap given back only beyond 512 MB free at its top
+#endif
+}
+
 }  // namespace
 }  // namespace tdb::cli
 
 int main(int argc, char** argv) {
+  tdb::cli::KeepFreedMemoryForTheNextDrop();
   tdb::cli::RecordCommandLine(argc, argv);
   try {
     return tdb::cli::Main(argc, argv);

@@ -88,9 +88,8 @@ DropRecorder::DropRecorder(const TouchdownModel& model, const RecorderSettings& 
 double DropRecorder::Sample(double t, const double* y, const double* work, const ContactModes& modes,
                             const AuditSegment& audit, int whirl_state) {
   const ModelParameters& p = model_.parameters();
-  State ydot;
   ForceEvaluation f;
-  model_.Derivatives(y, modes, ydot.data(), &f);
+  model_.Forces(y, modes, &f);
   double dissipated = 0;
   for (int k = 0; k < kDissipationSize; ++k) dissipated += work[k];
   const double energy = model_.MechanicalEnergy(y, modes);

@@ -5,6 +5,7 @@
 #include "core/simulation.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -12,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/LU>
+#include <Eigen/Core>
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -23,6 +24,7 @@
 #include "core/drop_recorder.h"
 #include "core/multiscale.h"
 #include "core/serial_vector_ops.h"
+#include "core/small_lu.h"
 #include "core/touchdown_model.h"
 
 namespace tdb {
@@ -44,8 +46,8 @@ constexpr int RateOfPosition(int k) { return k <= kZi ? k : k + 1; }
 
 struct NewtonSystem {
   Eigen::Matrix<double, kStateSize, kStateSize> jacobian;  // the last J evaluated (kept while CVODES reuses it)
-  Eigen::PartialPivLU<RateMatrix> lu;
-  Eigen::PartialPivLU<ThermalMatrix> thermal_lu;
+  SmallLu<kRates> lu;
+  SmallLu<kThermalNodes> thermal_lu;
   double gamma = 0;
   long jacobian_evaluations = 0;
 };
@@ -119,11 +121,12 @@ int NewtonLinearSystem(sunrealtype /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix
     const auto a = n.jacobian.block<kRates, kPositions>(kPositions, 0);
     RateMatrix reduced = RateMatrix::Identity() - gamma * b;
     for (int k = 0; k < kPositions; ++k) reduced.col(RateOfPosition(k)) -= gamma * gamma * a.col(k);
-    n.lu.compute(reduced);
-    n.thermal_lu.compute(ThermalMatrix::Identity() -
-                         gamma * n.jacobian.block<kThermalNodes, kThermalNodes>(kFirstTemperature, kFirstTemperature));
+    const bool regular =
+        n.lu.Compute(reduced) &&
+        n.thermal_lu.Compute(ThermalMatrix::Identity() - gamma * n.jacobian.block<kThermalNodes, kThermalNodes>(
+                                                                     kFirstTemperature, kFirstTemperature));
     n.gamma = gamma;
-    return 0;
+    return regular ? 0 : 1;  // singular: recoverable, CVODES retries with a smaller step (a smaller gamma)
   } catch (...) {
     data->error = std::current_exception();
     return -1;
@@ -138,14 +141,18 @@ int NewtonSolverSolve(SUNLinearSolver solver, SUNMatrix, N_Vector x, N_Vector b,
   const NewtonSystem& n = *static_cast<const NewtonSystem*>(solver->content);
   const double* rhs = N_VGetArrayPointer(b);
   double* out = N_VGetArrayPointer(x);
-  const Eigen::Map<const Eigen::Matrix<double, kPositions, 1>> r_q(rhs);
-  const Eigen::Map<const Eigen::Matrix<double, kRates, 1>> r_v(rhs + kPositions);
-  const auto a = n.jacobian.block<kRates, kPositions>(kPositions, 0);
-  const Eigen::Matrix<double, kRates, 1> dv = n.lu.solve(r_v + n.gamma * (a * r_q));
-  for (int k = 0; k < kPositions; ++k) out[k] = r_q[k] + n.gamma * dv[RateOfPosition(k)];
+  // dv = M_v^-1 (r_v + gamma A r_q), A = da/dq the rows of the rates against the positions
+  std::array<double, kRates> dv;
+  for (int i = 0; i < kRates; ++i) {
+    double sum = 0;
+    for (int k = 0; k < kPositions; ++k) sum += n.jacobian(kPositions + i, k) * rhs[k];
+    dv[i] = rhs[kPositions + i] + n.gamma * sum;
+  }
+  n.lu.SolveInPlace(dv.data());
+  for (int k = 0; k < kPositions; ++k) out[k] = rhs[k] + n.gamma * dv[RateOfPosition(k)];
   for (int k = 0; k < kRates; ++k) out[kPositions + k] = dv[k];
-  const Eigen::Map<const Eigen::Matrix<double, kThermalNodes, 1>> r_t(rhs + kFirstTemperature);
-  Eigen::Map<Eigen::Matrix<double, kThermalNodes, 1>>(out + kFirstTemperature) = n.thermal_lu.solve(r_t);
+  for (int k = 0; k < kThermalNodes; ++k) out[kFirstTemperature + k] = rhs[kFirstTemperature + k];
+  n.thermal_lu.SolveInPlace(out + kFirstTemperature);
   return SUNLS_SUCCESS;
 }
 int NewtonSolverFree(SUNLinearSolver solver) {
@@ -169,9 +176,8 @@ SUNLinearSolver MakeNewtonSolver(NewtonSystem* system, SUNContext context) {
 int DissipationRates(sunrealtype /*t*/, N_Vector y, N_Vector q_dot, void* user_data) {
   auto* data = static_cast<CallbackData*>(user_data);
   try {
-    State scratch;
     ForceEvaluation forces;
-    data->model->Derivatives(N_VGetArrayPointer(y), data->modes, scratch.data(), &forces);
+    data->model->Forces(N_VGetArrayPointer(y), data->modes, &forces);
     double* q = N_VGetArrayPointer(q_dot);
     for (int k = 0; k < kDissipationSize; ++k) q[k] = data->speedup * forces.dissipation[k];
     return 0;

@@ -57,6 +57,16 @@ void TouchdownModel::ContactForces(const double* y, const ContactModes& modes, d
 
 void TouchdownModel::Derivatives(const double* y, const ContactModes& modes, double* ydot,
                                  ForceEvaluation* forces) const {
+  Evaluate(y, modes, ydot, forces, true);
+}
+
+void TouchdownModel::Forces(const double* y, const ContactModes& modes, ForceEvaluation* forces) const {
+  State unused;
+  Evaluate(y, modes, unused.data(), forces, false);
+}
+
+void TouchdownModel::Evaluate(const double* y, const ContactModes& modes, double* ydot, ForceEvaluation* forces,
+                              bool temperature_rates) const {
   const RotorParameters& r = p_.rotor;
   const TdbParameters& t = p_.tdb;
   const ContactParameters& c = p_.contact;
@@ -68,7 +78,9 @@ void TouchdownModel::Derivatives(const double* y, const ContactModes& modes, dou
   // kinematics of the journal relative to the inner ring: rho = journal - ring centre, n = rho/|rho|
   const double rho_x = y[kX] - y[kXi];
   const double rho_y = y[kY] - y[kYi];
-  const double rho = std::hypot(rho_x, rho_y);
+  // a plain square root, not std::hypot (~20 ns): lengths of the order of the clearance neither overflow nor,
+  // where it matters, underflow when squared (a rho whose square underflows is 0 and takes the rho > 0 guards)
+  const double rho = std::sqrt(rho_x * rho_x + rho_y * rho_y);
   const double dvx = y[kVx] - y[kVxi];
   const double dvy = y[kVy] - y[kVyi];
   const double omega_r = y[kOmegaR];
@@ -161,7 +173,7 @@ void TouchdownModel::Derivatives(const double* y, const ContactModes& modes, dou
   // induced load F_th as an extra axial preload of the pair (paper §2.3)
   const bool thermal_on = p_.thermal.enabled;
   BearingLoad load;
-  load.radial = b.radial_stiffness * std::hypot(ball_dx, ball_dy);
+  load.radial = b.radial_stiffness * std::sqrt(ball_dx * ball_dx + ball_dy * ball_dy);
   load.axial = b.axial_stiffness * std::abs(ball_dz);
   double temperature[kThermalNodes];
   for (int node = 0; node < kThermalNodes; ++node)
@@ -219,6 +231,7 @@ void TouchdownModel::Derivatives(const double* y, const ContactModes& modes, dou
   ydot[kVzo] = (support_fz - ball_fz) / mo - g;
 
   // heat network fed by the dissipation (docs/MODEL.md §5)
+  if (!temperature_rates) return;
   if (thermal_on) {
     HeatSources heat;
     heat.rubbing = f.dissipation[kFrictionRadial] + f.dissipation[kFrictionEndFace] +

@@ -90,8 +90,12 @@ class TouchdownModel {
   // dy/dt; `forces` may be null. The hot path of the whole tool.
   void Derivatives(const double* y, const ContactModes& modes, double* ydot, ForceEvaluation* forces) const;
 
-  // df/dy, dense column-major (element (i, j) at jacobian[i + j * kStateSize]), analytic but for the
-  // end-face friction's slip derivatives, which are difference quotients of the quadrature (3 extra calls).
+  // The forces, loads and dissipation powers of Derivatives alone (its rates are not kept and the heat network's
+  // are not computed): what the dissipation quadrature and the recorder need at every step and output time.
+  void Forces(const double* y, const ContactModes& modes, ForceEvaluation* forces) const;
+
+  // df/dy, dense column-major (element (i, j) at jacobian[i + j * kStateSize]), analytic throughout (the
+  // end-face friction's slip derivatives by EvaluateEndFaceFrictionDerivatives).
   // Left out, as small terms Newton's method does without: the drag's load dependence (and so the thermal
   // load's), and the heat sources' dependence on the mechanics; the temperature rows are the network's own.
   void Jacobian(const double* y, const ContactModes& modes, double* jacobian) const;
@@ -119,6 +123,8 @@ class TouchdownModel {
   const ThermalNetwork& thermal() const { return thermal_; }
 
  private:
+  void Evaluate(const double* y, const ContactModes& modes, double* ydot, ForceEvaluation* forces,
+                bool temperature_rates) const;
   ModelParameters p_;
   ContactLawCoefficients radial_law_, axial_law_;
   EndFaceQuadrature end_face_;
