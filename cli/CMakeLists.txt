@@ -42,6 +42,7 @@ add_library(tdb_cli STATIC
   json_codec.cc
   measured_data.cc
   optimize_run.cc
+  pareto_output.cc
   optimize_study.cc
   progress_bar.cc
   results_writer.cc

@@ -221,6 +221,10 @@ std::string OptimizeSectionYaml(const OptimizeDefinition& d, bool example) {
                        c.aggregate ? std::string(", aggregate: ") + optim::AggregationName(*c.aggregate) : std::string()),
            "");
   }
+  if (d.pareto)
+    line(fmt::format("  pareto: {{metric: {}, aggregate: {}, points: {}}}", d.pareto->metric,
+                     optim::AggregationName(d.pareto->aggregate), d.pareto->points),
+         "a front of the objective against this metric (epsilon-constraint solves)");
   line("  optimizer:", "LN_COBYLA | LN_BOBYQA | LN_SBPLX | LN_NELDERMEAD | GN_DIRECT_L | GN_CRS2_LM | GN_ISRES | "
                        "GN_MLSL_LDS | AUGLAG | IPOPT");
   line(std::string("    algorithm: ") + optim::AlgorithmName(d.algorithm), "");

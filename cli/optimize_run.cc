@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -16,10 +17,13 @@
 #include "cli/fingerprint.h"
 #include "cli/results_writer.h"
 #include "cli/study_loader.h"
+#include "study/metric_catalog.h"
 #include "study/model_keys.h"
 #include "cli/version.h"
 #include "core/parallel_for.h"
 #include "optim/optimize_design.h"
+#include "optim/pareto.h"
+#include "cli/pareto_output.h"
 #include "study/optimize_problem.h"
 
 namespace tdb::cli {
@@ -41,6 +45,15 @@ std::string MetricUnit(const std::string& name) {
     if (base.size() > suffix.size() && base.compare(base.size() - suffix.size(), suffix.size(), suffix) == 0)
       return unit;
   return "-";
+}
+
+// A linear estimate of the objective's change is only that; when it is larger than the objective itself (it
+// would take a positive objective below zero) it says that the objective falls steeply there, not by how much.
+std::string LinearEstimateNote(double change, double objective) {
+  if (std::abs(change) > std::abs(objective))
+    return "linear estimate, beyond its range: the objective falls steeply there; only a run with it relaxed "
+           "says by how much";
+  return "linear estimate";
 }
 
 double ParseCell(const std::string& text) {
@@ -362,7 +375,7 @@ OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& 
   };
 
   const auto start = std::chrono::steady_clock::now();
-  const DesignResult result = optim::OptimizeDesign(problem, options, seeds, [&](const optim::DesignEvaluationRecord& r) {
+  const optim::DesignObserver observer = [&](const optim::DesignEvaluationRecord& r) {
     if (!r.replayed) {
       rows += CsvRow(layout, r);
       write_csv();
@@ -377,7 +390,12 @@ OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& 
                                r.feasible ? "feasible  " : "infeasible", x,
                                              r.ok ? std::string() : "  failed: " + r.message));
     }
-  });
+  };
+  // one optimum, or a Pareto front whose knee is the run's optimum (the rest of this function reports it)
+  std::optional<optim::ParetoResult> front;
+  if (study.optimize.pareto)
+    front = optim::ParetoFront(problem, options, study::ParetoSpecOf(*study.optimize.pareto), seeds, observer);
+  const DesignResult result = front ? front->chosen : optim::OptimizeDesign(problem, options, seeds, observer);
 
   if (result.status == optim::OptimizationStatus::kInvalidInput) {
     std::error_code ignored;
@@ -433,6 +451,7 @@ OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& 
   o["constraints"] = constraints;
   o["what_holds_the_optimum"] = HoldsJson(problem, result);
   o["whirl"] = WhirlJson(result);
+  if (front) o["pareto"] = ParetoJson(problem, *front);
   summary["optimize"] = o;
   summary["verdict"] = study::VerdictStateName(study::WorstState(verdicts));
   summary["verdicts"] = VerdictsJson(verdicts);
@@ -449,6 +468,7 @@ OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& 
     best.parameters.options = study.parameters.options;
     WriteFileAtomically(folder / "best.yaml", EffectiveStudyYaml(best));
   }
+  if (front) WriteParetoFront(study, problem, *front, folder);
   WriteFileAtomically(folder / "summary.json", summary.dump(2) + "\n");
   WriteScenarioTraces(problem, runs, folder, run_options.threads);
 
@@ -496,16 +516,32 @@ OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& 
         continue;
       }
       b += fmt::format("    {} on its {} bound: relaxing it by 10 % of its span would change the objective by "
-                       "about {:+.1f} % (linear estimate)\n",
+                       "about {:+.1f} % ({})\n",
                        problem.variables[j].name, optim::BoundName(v.bound),
-                       100 * v.relaxation_change / std::abs(result.optimum.objective));
+                       100 * v.relaxation_change / std::abs(result.optimum.objective),
+                       LinearEstimateNote(v.relaxation_change, result.optimum.objective));
     }
   }
   if (!result.whirl.summary.empty()) b += "  " + result.whirl.summary + "\n";
-  for (const optim::ConstraintActivity& c : result.constraints)
-    b += fmt::format("  constraint {} {} {:.4g}: {:.4g} ({})\n", c.metric, optim::ConstraintSenseName(c.sense),
-                     c.limit, c.value, optim::ConstraintStateName(c.state));
+  for (std::size_t j = 0; j < result.constraints.size(); ++j) {
+    const optim::ConstraintActivity& c = result.constraints[j];
+    b += fmt::format("  constraint {} {} {}: {} ({})", c.metric, optim::ConstraintSenseName(c.sense),
+                     study::ReadableMetricValue(c.metric, c.limit), study::ReadableMetricValue(c.metric, c.value),
+                     optim::ConstraintStateName(c.state));
+    // an active constraint holds the optimum: what relaxing its limit by 10 % of its scale would buy
+    const bool known = result.sensitivity.computed && j < result.sensitivity.constraints.size();
+    if (known && result.sensitivity.constraints[j].active && result.optimum.objective != 0 &&
+        std::isfinite(result.sensitivity.constraints[j].relaxation_change)) {
+      const optim::ConstraintSensitivity& cs = result.sensitivity.constraints[j];
+      b += fmt::format(": it holds the optimum (multiplier {:.3g}); relaxing the limit by 10 % would change the "
+                       "objective by about {:+.1f} % ({})",
+                       cs.multiplier, 100 * cs.relaxation_change / std::abs(result.optimum.objective),
+                       LinearEstimateNote(cs.relaxation_change, result.optimum.objective));
+    }
+    b += "\n";
+  }
   if (!result.ok()) b += "  " + result.message + "\n";
+  if (front) b += ParetoBrief(problem, *front);
   b += study::VerdictLines(verdicts);
   return outcome;
 }

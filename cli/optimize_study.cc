@@ -70,11 +70,31 @@ std::vector<std::string> AggregationNames(std::initializer_list<optim::Aggregati
   return names;
 }
 
+// `pareto: {metric, aggregate, points}`: the second objective of a front (optim/pareto.h)
+ParetoDefinition ParseParetoSection(const YamlNode& pareto, std::map<std::string, Location>* where) {
+  CheckKeys(pareto, {"metric", "aggregate", "points"}, {"metric"});
+  (*where)["pareto"] = pareto.where;
+  ParetoDefinition p;
+  const YamlNode& metric = pareto.Get("metric");
+  p.metric = Text(metric);
+  CheckObjectiveMetric(metric);  // a continuous quantity, as an objective term's
+  (*where)["pareto.metric"] = metric.where;
+  if (const YamlNode* aggregate = pareto.Find("aggregate"))
+    p.aggregate = OneOf(*aggregate, AggregationNames({optim::Aggregation::kMax, optim::Aggregation::kMean})) == "mean"
+                      ? optim::Aggregation::kMean
+                      : optim::Aggregation::kMax;
+  if (const YamlNode* points = pareto.Find("points")) {
+    p.points = static_cast<int>(Integer(*points, 3, 50));
+    (*where)["pareto.points"] = points->where;
+  }
+  return p;
+}
+
 }  // namespace
 
 const std::vector<std::string>& OptimizeSectionKeys() {
   static const std::vector<std::string> keys = {"scenarios", "design_variables", "objective", "constraints",
-                                                "optimizer"};
+                                                "pareto", "optimizer"};
   return keys;
 }
 
@@ -232,6 +252,9 @@ OptimizeDefinition ParseOptimizeSection(const YamlNode& section, const StudyPara
     }
   }
 
+  // a Pareto front: the objective against a second metric
+  if (const YamlNode* pareto = section.Find("pareto")) d.pareto = ParseParetoSection(*pareto, &where);
+
   // optimizer
   if (const YamlNode* o = section.Find("optimizer")) {
     CheckKeys(*o, {"algorithm", "local_algorithm", "max_evaluations", "max_time", "xtol_rel", "ftol_rel",
@@ -266,6 +289,9 @@ OptimizeDefinition ParseOptimizeSection(const YamlNode& section, const StudyPara
   const optim::DesignProblem problem = BuildDesignProblem(d, base);
   if (const auto issue = optim::FindProblem(problem))
     Fail(Locate(where, issue->key, section_at), "optimize." + issue->key, issue->message);
+  if (d.pareto)
+    if (const auto issue = optim::FindProblem(problem, ParetoSpecOf(*d.pareto)))
+      Fail(Locate(where, issue->key, section_at), "optimize." + issue->key, issue->message);
   d.where[""] = section_at.Prefix();
   for (const auto& [path, location] : where) d.where[path] = location.Prefix();
   return d;

@@ -14,6 +14,7 @@ add_library(tdb_optim STATIC
   optimize_design.cc
   optimizer.cc
   optimizer_options.cc
+  pareto.cc
   sensitivity.cc)
 add_library(tdb::optim ALIAS tdb_optim)
 target_link_libraries(tdb_optim PUBLIC tdb::core PRIVATE NLopt::nlopt_cxx PkgConfig::IPOPT)

@@ -88,6 +88,26 @@ const char* ConstraintStateName(ConstraintState state) {
   return "violated";
 }
 
+std::vector<ConstraintActivity> ConstraintActivities(const DesignProblem& problem, const DesignPoint& point,
+                                                     const OptimizerOptions& options) {
+  std::vector<ConstraintActivity> activities;
+  for (std::size_t i = 0; i < problem.constraints.size(); ++i) {
+    const MetricConstraint& c = problem.constraints[i];
+    ConstraintActivity activity;
+    activity.metric = c.metric;
+    activity.sense = c.sense;
+    activity.limit = c.limit;
+    activity.value = i < point.constraint_values.size() ? point.constraint_values[i] : kNaN;
+    activity.margin = c.sense == ConstraintSense::kAtMost ? c.limit - activity.value : activity.value - c.limit;
+    activity.relative_margin = activity.margin / c.EffectiveScale();
+    if (!(activity.relative_margin >= -options.feasibility_tolerance)) activity.state = ConstraintState::kViolated;
+    else if (activity.relative_margin <= options.active_constraint_tolerance) activity.state = ConstraintState::kActive;
+    else activity.state = ConstraintState::kInactive;
+    activities.push_back(activity);
+  }
+  return activities;
+}
+
 DesignResult OptimizeDesign(const DesignProblem& problem, const OptimizerOptions& options,
                             const std::vector<DesignSeed>& seeds, const DesignObserver& observer) {
   const auto start = std::chrono::steady_clock::now();
@@ -196,20 +216,7 @@ DesignResult OptimizeDesign(const DesignProblem& problem, const OptimizerOptions
         100.0 * (result.baseline.objective - result.optimum.objective) / std::fabs(result.baseline.objective);
 
   // constraint activity at the optimum
-  for (std::size_t i = 0; i < problem.constraints.size(); ++i) {
-    const MetricConstraint& c = problem.constraints[i];
-    ConstraintActivity activity;
-    activity.metric = c.metric;
-    activity.sense = c.sense;
-    activity.limit = c.limit;
-    activity.value = i < result.optimum.constraint_values.size() ? result.optimum.constraint_values[i] : kNaN;
-    activity.margin = c.sense == ConstraintSense::kAtMost ? c.limit - activity.value : activity.value - c.limit;
-    activity.relative_margin = activity.margin / c.EffectiveScale();
-    if (!(activity.relative_margin >= -options.feasibility_tolerance)) activity.state = ConstraintState::kViolated;
-    else if (activity.relative_margin <= options.active_constraint_tolerance) activity.state = ConstraintState::kActive;
-    else activity.state = ConstraintState::kInactive;
-    result.constraints.push_back(activity);
-  }
+  result.constraints = ConstraintActivities(problem, result.optimum, options);
   count();
 
   // what holds the optimum, through the same cache (a design the optimizer evaluated is not simulated again):

@@ -111,6 +111,10 @@ struct DesignResult {
   std::string BriefReport() const;  // a few lines for a terminal: status, baseline vs optimum, constraints
 };
 
+// The activity of each of the problem's constraints at `point` (its constraint_values, in the problem's order).
+std::vector<ConstraintActivity> ConstraintActivities(const DesignProblem& problem, const DesignPoint& point,
+                                                     const OptimizerOptions& options);
+
 // Runs the optimization. Order: validate (kInvalidInput with the located problem), evaluate the baseline
 // (replayed when a seed has it; a failed baseline ends the run: kFailed, or kInvalidInput when a scenario's
 // parameters are invalid), fix the references, replay the seeds into the cache, run the optimizer from the

@@ -6,6 +6,7 @@ add_library(tdb_report STATIC
   gnuplot.cc
   html.cc
   optimize.cc
+  pareto.cc
   report.cc
   simulate.cc
   sweep.cc)

@@ -39,6 +39,8 @@ PlotSeries ClearanceCircle(double radial_clearance_m);
 KindReport SimulateReport(const std::filesystem::path& folder, const Study& study, const Json& summary);
 KindReport SweepReport(const std::filesystem::path& folder, const Study& study, const Json& summary);
 KindReport OptimizeReport(const std::filesystem::path& folder, const Study& study, const Json& summary);
+// The Pareto section of an optimize report ("" when the run computed no front); adds its plots to `plots`.
+std::string ParetoHtml(const Study& study, const Json& optimize, int* plots);
 KindReport CalibrateReport(const std::filesystem::path& folder, const Study& study, const Json& summary);
 
 }  // namespace tdb::report

@@ -383,6 +383,8 @@ KindReport OptimizeReport(const fs::path& folder, const Study& study, const Json
   std::string& body = report.body;
   if (!o.empty()) {
     const std::string holds = HoldsHtml(study, o);
+    const std::string pareto = ParetoHtml(study, o, &report.plots);
+    if (!pareto.empty()) body += "<h2>Pareto front</h2>\n" + pareto;
     if (!holds.empty()) body += "<h2>What holds the optimum</h2>\n" + holds;
     body += "<h2>Verdicts</h2>\n" + ChecksHtml(OptimizeChecks(study, o));
     body += "<h2>Baseline and optimum</h2>\n<p>The initial design of the study against the optimum, in every scenario "
@@ -392,7 +394,7 @@ KindReport OptimizeReport(const fs::path& folder, const Study& study, const Json
   std::vector<std::string> svgs;
   if (evaluations_text) svgs = HistoryPlots(study, ParseCsv(*evaluations_text));
   if (!svgs.empty()) body += "<h2>Optimization history</h2>\n" + PlotsHtml(svgs);
-  report.plots = static_cast<int>(svgs.size());
+  report.plots += static_cast<int>(svgs.size());
   if (!o.empty()) {
     const std::vector<std::string> traces = TracePlots(folder, study, o, &report.missing);
     if (!traces.empty()) body += "<h2>Drops of the baseline and the optimum</h2>\n" + PlotsHtml(traces);

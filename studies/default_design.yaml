@@ -1,46 +1,58 @@
-# The default design optimization (issue 6): the touchdown bearing of the paper, tuned for the drops it must
-# survive.
+# The default design optimization (issues 6 and 16): the touchdown bearing of the paper, tuned for the drops it
+# must survive, under the limits a design review checks.
 #
 # What it shows: starting from the paper's design (the model sections below, as paper_3000rpm.yaml), tdb tunes
 # the radial clearance, the radial stiffness and damping of the outer-ring support and the rotor/ring friction
 # coefficient to minimize the larger of the peak radial contact forces of two 1 s drops, at 3000 r/min (below
-# the limit speed of about 4000 r/min: synchronous whirl) and at 6000 r/min (above it: dry-friction whip), while
-# the inner ring may not heat up by more than 60 K in either drop (the paper design's 6000 r/min drop gives about
-# 48 K). `tdb run` writes evaluations.csv (every design tried), summary.json (baseline vs optimum, constraint
-# activity), best.yaml (a simulate study of the optimum: `tdb run best.yaml` repeats it) and prints what
-# improved. A rerun with the same -o replays evaluations.csv instead of simulating again.
+# the limit speed of about 4000 r/min: synchronous whirl) and at 6000 r/min (above it: dry-friction whip),
+# subject to the design criteria of a review: the rotor's excursion against the magnetic bearings' air gap, the
+# bearing's static safety and raceway pressure (ISO 76), and the heating of the rings and balls. The paper's
+# design fails three of them (excursion 1.2 mm, s0 0.36, raceway 6.4 GPa at 6000 r/min), so the optimizer first
+# has to find a design that survives. `tdb run` writes evaluations.csv (every design tried), summary.json
+# (baseline vs optimum, constraint activity, what holds the optimum), best.yaml (a simulate study of the optimum:
+# `tdb run best.yaml` repeats it) and prints what improved. A rerun with the same -o replays evaluations.csv.
 #
 # Where the numbers come from:
 #   the base design (every model section): the paper's Tables 1-2 and docs/MODEL.md §9, as paper_3000rpm.yaml
 #   scenarios: the paper's two drop cases (§3, cases 1 and 2), 1 s each (its Figure 6)
-#   design bounds, each a limit of the machine rather than a search window (reviewed; the optimum sits on all
-#   four, and each is where a designer would stop):
+#   design bounds, each a limit of the machine rather than a search window:
 #     radial clearance >= 0.15 mm: the TDB clearance must stay above the rotor's excursion in levitated
 #       operation (AMB control tolerance, runout, the journal's thermal growth); 0.15 mm is about 0.8 per mille
 #       of the 190 mm journal, the tight end of practice (the paper has 0.3 mm, Table 1); <= 0.5 mm keeps the
 #       TDB inside the usual half of an AMB air gap
-#     support stiffness 1e8..8e9 N/m (log): a decade each side of docs/MODEL.md §9's 8.335e8 N/m; 1e8 N/m is a soft
-#       damped mount (elastomer or tolerance ring); softer ones sag and let the rotor's excursion (clearance
-#       + support deflection: 0.37 mm at the optimum) approach the AMB air gap
+#     support stiffness 1e7..8e9 N/m (log): from the softest elastomer (O-ring) mounts to a decade above
+#       docs/MODEL.md §9's 8.335e8 N/m. A softer mount lowers the contact force but lets the rotor travel
+#       further (clearance + support deflection): how soft it may be is the excursion constraint's to say
 #     support damping 1e3..5e4 N*s/m (log): around docs/MODEL.md §9's 5e3; 5e4 N*s/m is about what an elastomer or
 #       squeeze-film mount of this size gives
 #     friction 0.05..0.3: 0.05 is a solid-lubricated (MoS2/PTFE-coated) sleeve, the lowest that lasts; 0.3 dry
 #       steel on steel (the paper's 0.15, Table 1)
-#   temperature limit 60 K: a margin over the paper design's ~48 K that keeps the grease below ~80 degC
-#   optimizer: LN_COBYLA (derivative-free, handles the temperature constraint natively), xtol_rel 1e-3;
-#     budget 100 designs / 55 s as a safety net (each design = two 1 s drops run in parallel, ~0.1-0.25 s)
+#   constraints (every scenario must meet each; the verdicts of the report judge the same criteria):
+#     excursion <= 0.4 mm: two thirds of the magnetic bearings' 0.6 mm air gap (gaps: below), a third of it kept
+#       as margin for what the single-plane model leaves out (the rotor's tilt between the two TDB planes, the
+#       stator's own runout); an assumption to be replaced by the machine's drawing
+#     static safety s0 >= 1: ISO 76's s0 = C0/P0 for normal demands on the bearing (SKF, Rolling bearings
+#       catalogue, "static safety factor"; materials.min_static_safety's default)
+#     raceway pressure <= 4200 MPa: ISO 76's limiting contact stress of a ball bearing (4200 MPa, the stress at
+#       which C0 is defined; materials.allowable_raceway_pressure's default)
+#     inner-ring heating <= 60 K within the drop: a margin over the paper design's ~48 K that keeps the grease
+#       below ~80 degC; balls <= 120 degC: the grease's limit (thermal.lubricant_max_temperature's default)
+#   optimizer: LN_COBYLA (derivative-free, handles the constraints natively), initial step 0.3 of each box width
+#     (from the paper's infeasible design, smaller first steps let it settle on a stiff, violating local
+#     minimum: 0.2 does, 0.25-0.5 all find the optimum below), xtol_rel 1e-3; budget 150 designs / 90 s as a
+#     safety net (each design = two 1 s drops run in parallel, ~0.1-0.25 s)
 # Result (measured, `tdb run studies/default_design.yaml`; `tdb bench --optimize` times it): converges after
-#   62 designs; the optimum is the corner of small clearance, soft and well-damped support, low friction. The
-#   soft support puts the rotor-on-TDB natural frequency sqrt(K_eff/m_r) near 1700 r/min, below both drops:
-#   both whip (the report flags the whirl state for review) but gently, the whirl held near that low natural
-#   frequency: peak radial force 485 kN -> 22 kN at 6000 r/min (the worse drop), objective -95 %, inner ring
-#   48 K -> 8 K (the temperature limit stays inactive). Ipopt and the global GN_DIRECT_L find the same corner
-#   (145 and 300 designs; README, Optimization).
+#   about 60 designs on an optimum held by the excursion constraint: clearance 0.15 mm, support 6.4e7 N/m (inside
+#   its box: softer would let the rotor reach further than 0.4 mm) and 5e4 N*s/m, friction 0.05. The soft support
+#   puts the rotor-on-TDB natural frequency sqrt(K_eff/m_r) below both drops: both whip, gently, the whirl held
+#   near that low natural frequency; peak radial force 483 kN -> 15 kN at 6000 r/min (the worse drop), objective
+#   -97 %. The report says what holds it (the excursion limit, with its multiplier) and what relaxing each bound
+#   or limit would buy.
 
 study:
   name: default_design
   kind: optimize
-  description: "Minimize the worse peak radial contact force of the 3000 and 6000 r/min drops (inner-ring heating <= 60 K)"
+  description: "Minimize the worse peak radial contact force of the 3000 and 6000 r/min drops under the review's limits (excursion, s0, raceway pressure, heating)"
 
 rotor:
   mass: 3000 kg                    # Table 1
@@ -135,9 +147,14 @@ optimize:
     - {name: drop_6000rpm, set: {rotor.drop_speed: 6000 rpm}}
   design_variables:                # initial: the paper's design
     - {key: tdb.radial_clearance, lower: 0.15 mm, upper: 0.5 mm, initial: 0.3 mm, scale: linear}
-    - {key: tdb.support.radial_stiffness, lower: 1e8 N/m, upper: 8e9 N/m, initial: 8.335e8 N/m, scale: log}
+    - {key: tdb.support.radial_stiffness, lower: 1e7 N/m, upper: 8e9 N/m, initial: 8.335e8 N/m, scale: log}
     - {key: tdb.support.radial_damping, lower: 1e3 N*s/m, upper: 5e4 N*s/m, initial: 5e3 N*s/m, scale: log}
     - {key: contact.friction, lower: 0.05, upper: 0.3, initial: 0.15, scale: linear}
   objective: {terms: [{metric: peak_radial_force_N, weight: 1}], aggregate: max}
-  constraints: [{metric: temperature_rise_K.inner_ring, max: 60}]
-  optimizer: {algorithm: LN_COBYLA, max_evaluations: 100, max_time: 55 s, xtol_rel: 1e-3, ftol_rel: 1e-4}
+  constraints:
+    - {metric: peak_excursion_m, max: 0.4 mm}             # 2/3 of the 0.6 mm air gap (assumption, see above)
+    - {metric: min_static_safety, min: 1}                 # ISO 76, normal demands
+    - {metric: peak_raceway_pressure_Pa, max: 4200 MPa}   # ISO 76 ball bearings
+    - {metric: temperature_rise_K.inner_ring, max: 60}    # [K] the paper design's ~48 K plus a margin
+    - {metric: max_temperature_K.balls, max: 120 degC}    # the grease's limit
+  optimizer: {algorithm: LN_COBYLA, max_evaluations: 150, max_time: 90 s, initial_step: 0.3, xtol_rel: 1e-3, ftol_rel: 1e-4}

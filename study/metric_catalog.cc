@@ -1,6 +1,9 @@
 #include "study/metric_catalog.h"
 
+#include <cmath>
 #include <stdexcept>
+
+#include <fmt/format.h>
 
 #include "core/metrics.h"
 #include "core/thermal_network.h"
@@ -128,6 +131,17 @@ const MetricInfo* FindMetricInfo(std::string_view name) {
   for (const MetricInfo& info : MetricCatalog())
     if (info.name == name) return &info;
   return nullptr;
+}
+
+std::string ReadableMetricValue(std::string_view name, double si) {
+  if (!std::isfinite(si)) return "n/a";
+  const MetricInfo* info = FindMetricInfo(name);
+  const std::string unit = info ? info->unit : "-";
+  if (unit == "m") return fmt::format("{:.4g} mm", si * 1e3);
+  if (unit == "N") return fmt::format("{:.4g} kN", si * 1e-3);
+  if (unit == "Pa") return fmt::format("{:.4g} MPa", si * 1e-6);
+  if (unit == "K" && name.rfind("max_temperature_K", 0) == 0) return fmt::format("{:.4g} degC", si - 273.15);
+  return unit == "-" ? fmt::format("{:.4g}", si) : fmt::format("{:.4g} {}", si, unit);
 }
 
 }  // namespace tdb::study

@@ -22,6 +22,10 @@ const std::vector<MetricInfo>& MetricCatalog();
 // The entry of a metric, or nullptr.
 const MetricInfo* FindMetricInfo(std::string_view name);
 
+// A metric's value as a person reads it (4 significant digits): lengths in mm, forces in kN, pressures in MPa,
+// absolute temperatures (max_temperature_K.*) in degC, rises and other units as they are; "n/a" when not finite.
+std::string ReadableMetricValue(std::string_view name, double si);
+
 }  // namespace tdb::study
 
 #endif  // TDB_STUDY_METRIC_CATALOG_H_

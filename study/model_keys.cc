@@ -627,6 +627,15 @@ const std::vector<KeySpec>& ModelKeys() {
   return keys;
 }
 
+std::string ReadableKeyValue(std::string_view key, double si) {
+  if (!std::isfinite(si)) return "n/a";
+  const KeySpec* spec = FindKey(key);
+  const std::string engineering = spec ? InEngineeringUnit(spec->dimension, si) : std::string();
+  if (!engineering.empty()) return engineering;
+  const std::string unit = spec ? std::string(spec->SiUnit()) : std::string();
+  return unit.empty() || unit == "-" ? fmt::format("{:.4g}", si) : fmt::format("{:.4g} {}", si, unit);
+}
+
 const KeySpec* FindKey(std::string_view key) {
   for (const KeySpec& spec : ModelKeys())
     if (spec.key == key) return &spec;

@@ -80,6 +80,10 @@ const std::vector<KeySpec>& ModelKeys();
 // The entry for a dotted key, or nullptr.
 const KeySpec* FindKey(std::string_view key);
 
+// A value of `key` as a person reads it: in its engineering unit ("0.15 mm", "3000 rpm"), else with its SI unit
+// to 4 significant digits ("6.4e+07 N/m"); "n/a" when not finite.
+std::string ReadableKeyValue(std::string_view key, double si);
+
 // The value as a study file writes it: shortest round-trip number ("0.0003", "5000000000"), integer, true/false,
 // enum name, "derived" for an empty optional.
 std::string FormatValue(const KeySpec& spec, const KeyValue& value);

@@ -77,4 +77,12 @@ OptimizeDefinition WithoutOptimizerSettings(const OptimizeDefinition& definition
   return hashed;
 }
 
+optim::ParetoSpec ParetoSpecOf(const ParetoDefinition& definition) {
+  optim::ParetoSpec spec;
+  spec.metric = definition.metric;
+  spec.aggregation = definition.aggregate;
+  spec.points = definition.points;
+  return spec;
+}
+
 }  // namespace tdb::study

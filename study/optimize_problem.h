@@ -5,12 +5,16 @@
 
 #include "optim/design_problem.h"
 #include "optim/optimizer.h"
+#include "optim/pareto.h"
 #include "study/study.h"
 
 namespace tdb::study {
 
 // The problem of an optimize section over the study's model (base model and simulation options).
 optim::DesignProblem BuildDesignProblem(const OptimizeDefinition& definition, const StudyParameters& base);
+
+// The second objective of the section's Pareto front.
+optim::ParetoSpec ParetoSpecOf(const ParetoDefinition& definition);
 
 // The optimizer settings of the section; `max_threads` <= 0: every core.
 optim::OptimizerOptions OptimizerOptionsOf(const OptimizeDefinition& definition, int max_threads);

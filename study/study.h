@@ -84,12 +84,20 @@ struct OptimizeConstraintDef {
   std::optional<optim::Aggregation> aggregate;
 };
 
+// A Pareto front of the objective against a second metric (optim/pareto.h): `optimize.pareto`.
+struct ParetoDefinition {
+  std::string metric;                                       // the second objective
+  optim::Aggregation aggregate = optim::Aggregation::kMax;  // over the scenarios
+  int points = 10;                                          // solves along the front, the two anchors included
+};
+
 struct OptimizeDefinition {
   std::vector<OptimizeScenarioDef> scenarios;
   std::vector<OptimizeVariableDef> variables;
   std::vector<OptimizeTermDef> terms;
   optim::Aggregation aggregate = optim::Aggregation::kMax;  // of the objective over the scenarios: max or mean
   std::vector<OptimizeConstraintDef> constraints;
+  std::optional<ParetoDefinition> pareto;  // a front instead of one optimum
   // optimizer settings (optim::OptimizerOptions)
   optim::Algorithm algorithm = optim::Algorithm::kLnCobyla;
   optim::Algorithm local_algorithm = optim::Algorithm::kLnSbplx;
