@@ -1,5 +1,12 @@
 #include "cli/csv.h"
 
+#include <charconv>
+#include <cmath>
+#include <limits>
+
+#include <fmt/compile.h>
+#include <fmt/format.h>
+
 namespace tdb::cli {
 
 std::vector<CsvCell> SplitCsvCells(std::string_view line) {
@@ -51,6 +58,24 @@ std::string CsvField(std::string_view text, bool always) {
     out += (c == '\n' || c == '\r') ? ' ' : c;
   }
   return out + "\"";
+}
+
+std::string CsvNumber(double value) {
+  // fmt's shortest round-trip form (Dragonbox), as timeseries.csv and study.yaml write numbers: the same digits
+  // as std::to_chars without a precision, but "0.0003" rather than "3e-04" (fixed notation up to 1e16)
+  return std::isfinite(value) ? fmt::format(FMT_COMPILE("{}"), value) : std::string();
+}
+
+double ParseCsvNumber(std::string_view cell) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  while (!cell.empty() && (cell.front() == ' ' || cell.front() == '\t')) cell.remove_prefix(1);
+  while (!cell.empty() && (cell.back() == ' ' || cell.back() == '\t')) cell.remove_suffix(1);
+  if (cell.empty()) return kNaN;
+  // from_chars takes no leading '+' (a number written by hand may have one)
+  if (cell.size() > 1 && cell.front() == '+' && cell[1] != '-') cell.remove_prefix(1);
+  double value = kNaN;
+  const std::from_chars_result read = std::from_chars(cell.data(), cell.data() + cell.size(), value);
+  return read.ec == std::errc() && read.ptr == cell.data() + cell.size() ? value : kNaN;
 }
 
 }  // namespace tdb::cli

@@ -26,6 +26,16 @@ std::vector<std::string> SplitCsvLine(std::string_view line);
 // text needs them (a comma, a quote, a line break, leading or trailing blanks); as is otherwise.
 std::string CsvField(std::string_view text, bool always = false);
 
+// A number as tdb's CSV files write it: the shortest decimal that reads back to the same double ("0.0003",
+// "100000000", "0.046436143954181", "1.5e-07"; the digits of std::to_chars without a precision), so that a value
+// round-trips bit for bit (evaluations.csv is replayed into a cache keyed on the design's SI values) without 17
+// digits of noise. A non-finite value is the empty cell.
+std::string CsvNumber(double value);
+
+// The inverse: the double of a cell CsvNumber wrote (std::from_chars, exact and independent of the locale), NaN
+// for the empty cell or one that is not a whole number (leading and trailing blanks are allowed).
+double ParseCsvNumber(std::string_view cell);
+
 }  // namespace tdb::cli
 
 #endif  // TDB_CLI_CSV_H_

@@ -14,6 +14,7 @@
 #include "cli/csv.h"
 #include "cli/effective_study.h"
 #include "cli/fingerprint.h"
+#include "cli/progress_bar.h"
 #include "cli/results_writer.h"
 #include "cli/study_loader.h"
 #include "study/model_keys.h"
@@ -29,54 +30,127 @@ using optim::DesignPoint;
 using optim::DesignResult;
 using optim::ScenarioOutcome;
 
-std::string Num(double value) { return std::isfinite(value) ? fmt::format("{:.17g}", value) : std::string(); }
+std::string Num(double value) { return CsvNumber(value); }
 
-// "peak_radial_force_N" -> "N", "temperature_rise_K.inner_ring" -> "K"
-std::string MetricUnit(const std::string& name) {
-  const std::string base = name.substr(0, name.find('.'));
-  static const std::vector<std::pair<std::string, std::string>> suffixes = {
-      {"_rad_s", "rad/s"}, {"_K_per_s", "K/s"}, {"_Pa", "Pa"}, {"_N", "N"}, {"_K", "K"},
-      {"_J", "J"},         {"_s", "s"},         {"_m", "m"}};
-  for (const auto& [suffix, unit] : suffixes)
-    if (base.size() > suffix.size() && base.compare(base.size() - suffix.size(), suffix.size(), suffix) == 0)
-      return unit;
-  return "-";
+// ---- evaluations.csv and its legend, evaluations.meta.json ----
+//
+// A plain CSV: one header row of `name [unit]` (SI, as timeseries.csv writes them; [1] a dimensionless number;
+// no unit: an index, a 0/1 indicator or a name), then one row per design. The study hash and the legend of the
+// indicators and names are in the side file, so that a spreadsheet or pandas reads the table as it is.
+
+constexpr char kMetaFile[] = "evaluations.meta.json";
+
+// What a column holds (the legend's "kind").
+enum class ColumnKind { kIndex, kNumber, kIndicator, kName, kText };
+
+const char* ColumnKindName(ColumnKind kind) {
+  switch (kind) {
+    case ColumnKind::kIndex: return "index";
+    case ColumnKind::kNumber: return "number";
+    case ColumnKind::kIndicator: return "indicator";
+    case ColumnKind::kName: return "name";
+    case ColumnKind::kText: return "text";
+  }
+  return "number";
 }
 
-double ParseCell(const std::string& text) {
-  if (text.empty()) return optim::kNaN;
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  return end && *end == '\0' ? value : optim::kNaN;
+struct Column {
+  std::string name;
+  std::string unit;  // SI, "1" for a dimensionless number, "" for what is not a quantity
+  ColumnKind kind = ColumnKind::kNumber;
+  std::string Header() const { return unit.empty() ? name : name + " [" + unit + "]"; }
+};
+
+// The unit and kind of a metric (optim::DesignMetricNames): its name carries its SI unit as a suffix, as
+// summary.json writes it ("peak_radial_force_N", "temperature_rise_K.inner_ring", "solver.wall_time_s"); the
+// dissipated energies are in J; a name without a unit suffix is a dimensionless number ("whirl_ratio",
+// "min_static_safety", the solver's counts), but for the whirl state (a name) and the 0/1 indicators.
+Column MetricColumn(const std::string& name) {
+  Column column{name, "", ColumnKind::kNumber};
+  if (name == "whirl_state") {
+    column.kind = ColumnKind::kName;
+    return column;
+  }
+  if (name == "thermal_runaway" || name.rfind("is_", 0) == 0) {
+    column.kind = ColumnKind::kIndicator;
+    return column;
+  }
+  if (name.rfind("dissipated_energy.", 0) == 0) {
+    column.unit = "J";
+    return column;
+  }
+  // the longer suffixes first: "_rad_s" before "_s", "_Pa_m_s" before "_s"
+  static const std::vector<std::pair<std::string, std::string>> suffixes = {
+      {"_Pa_m_s", "Pa*m/s"}, {"_W_m2", "W/m^2"}, {"_rad_s", "rad/s"}, {"_K_per_s", "K/s"}, {"_Pa", "Pa"},
+      {"_N", "N"},           {"_K", "K"},        {"_J", "J"},         {"_s", "s"},         {"_m", "m"}};
+  auto suffix_unit = [&](const std::string& part) -> std::string {
+    for (const auto& [suffix, unit] : suffixes)
+      if (part.size() > suffix.size() && part.compare(part.size() - suffix.size(), suffix.size(), suffix) == 0)
+        return unit;
+    return std::string();
+  };
+  // "temperature_rise_K.inner_ring": the unit is on the quantity, before the node; "solver.wall_time_s": after
+  const std::size_t dot = name.find('.');
+  column.unit = suffix_unit(name.substr(0, dot));
+  if (column.unit.empty() && dot != std::string::npos) column.unit = suffix_unit(name.substr(name.rfind('.') + 1));
+  if (column.unit.empty()) column.unit = "1";
+  return column;
+}
+
+std::string MetricUnit(const std::string& name) {
+  const Column column = MetricColumn(name);
+  return column.unit.empty() ? "1" : column.unit;
 }
 
 struct CsvLayout {
-  std::vector<std::string> header;
+  std::vector<Column> columns;
+  std::vector<std::string> header;  // the columns' Header()
   std::vector<std::string> metric_names;
+  std::vector<ColumnKind> metric_kinds;  // per metric name
 };
 
 CsvLayout Layout(const optim::DesignProblem& problem) {
   CsvLayout layout;
   layout.metric_names = optim::DesignMetricNames();
-  auto& h = layout.header;
-  h.push_back("index [-]");
+  for (const std::string& m : layout.metric_names) layout.metric_kinds.push_back(MetricColumn(m).kind);
+  auto& c = layout.columns;
+  c.push_back({"index", "", ColumnKind::kIndex});
   for (const auto& v : problem.variables) {
     const KeySpec* spec = FindKey(v.name);
     const std::string unit = spec ? std::string(spec->SiUnit()) : std::string();
-    h.push_back(fmt::format("{} [{}]", v.name, unit.empty() ? "-" : unit));
+    c.push_back({v.name, unit.empty() ? "1" : unit, ColumnKind::kNumber});
   }
-  h.push_back("objective [-]");
-  for (const auto& c : problem.constraints)
-    h.push_back(fmt::format("constraint {} {} {} [{}]", c.metric, optim::ConstraintSenseName(c.sense),
-                            FormatNumber(c.limit), MetricUnit(c.metric)));
-  h.push_back("feasible [-]");
-  h.push_back("status [-]");
-  h.push_back("message [-]");
+  c.push_back({"objective", "1", ColumnKind::kNumber});  // J: every term normalized by its reference
+  for (const auto& constraint : problem.constraints)
+    c.push_back({fmt::format("constraint {} {} {}", constraint.metric, optim::ConstraintSenseName(constraint.sense),
+                             FormatNumber(constraint.limit)),
+                 MetricUnit(constraint.metric), ColumnKind::kNumber});
+  c.push_back({"feasible", "", ColumnKind::kIndicator});
+  c.push_back({"status", "", ColumnKind::kName});
+  c.push_back({"message", "", ColumnKind::kText});
   for (const auto& s : problem.scenarios) {
-    h.push_back(s.name + ".status [-]");
-    for (const std::string& m : layout.metric_names) h.push_back(fmt::format("{}.{} [{}]", s.name, m, MetricUnit(m)));
+    c.push_back({s.name + ".status", "", ColumnKind::kName});
+    for (const std::string& m : layout.metric_names) {
+      Column column = MetricColumn(m);
+      column.name = s.name + "." + m;
+      c.push_back(std::move(column));
+    }
   }
+  for (const Column& column : c) layout.header.push_back(column.Header());
   return layout;
+}
+
+// A metric's cell: the whirl state by its name, every other metric as a number.
+std::string MetricCell(ColumnKind kind, double value) {
+  if (kind != ColumnKind::kName) return Num(value);
+  if (!std::isfinite(value)) return std::string();
+  return WhirlStateName(static_cast<WhirlState>(static_cast<int>(value)));
+}
+
+double ParseMetricCell(ColumnKind kind, const std::string& cell) {
+  if (kind != ColumnKind::kName) return ParseCsvNumber(cell);
+  const std::optional<WhirlState> state = WhirlStateFromName(cell);
+  return state ? static_cast<double>(static_cast<int>(*state)) : optim::kNaN;
 }
 
 std::string CsvRow(const CsvLayout& layout, const optim::DesignEvaluationRecord& r) {
@@ -87,12 +161,12 @@ std::string CsvRow(const CsvLayout& layout, const optim::DesignEvaluationRecord&
   for (const double c : r.constraint_values) cells.push_back(Num(c));
   cells.push_back(r.feasible ? "1" : "0");
   cells.push_back(r.ok ? "ok" : "failed");
-  cells.push_back(CsvField(r.message, /*always=*/true));
+  cells.push_back(CsvField(r.message));
   for (const ScenarioOutcome& s : *r.scenarios) {
     cells.push_back(SimulationStatusName(s.status));
-    for (const std::string& m : layout.metric_names) {
-      const auto value = optim::FindMetric(s.metrics, m);
-      cells.push_back(value ? Num(*value) : std::string());
+    for (std::size_t k = 0; k < layout.metric_names.size(); ++k) {
+      const auto value = optim::FindMetric(s.metrics, layout.metric_names[k]);
+      cells.push_back(value ? MetricCell(layout.metric_kinds[k], *value) : std::string());
     }
   }
   std::string line;
@@ -100,30 +174,111 @@ std::string CsvRow(const CsvLayout& layout, const optim::DesignEvaluationRecord&
   return line + "\n";
 }
 
-std::string HeaderText(const std::string& hash, const CsvLayout& layout) {
-  std::string text = "# study-hash: " + hash + "\n";
-  for (std::size_t i = 0; i < layout.header.size(); ++i) text += (i ? "," : "") + layout.header[i];
+std::string HeaderText(const CsvLayout& layout) {
+  std::string text;
+  for (std::size_t i = 0; i < layout.header.size(); ++i) text += (i ? "," : "") + CsvField(layout.header[i]);
   return text + "\n";
 }
 
-// The seeds of an earlier evaluations.csv (its rows past the header)
-std::vector<optim::DesignSeed> ReadSeeds(const std::string& path, const std::string& hash,
-                                         const optim::DesignProblem& problem, const CsvLayout& layout,
-                                         std::string* rows_text) {
+// evaluations.meta.json: the study hash the replay checks, and the legend of the columns.
+std::string MetaText(const std::string& hash, const CsvLayout& layout) {
+  nlohmann::ordered_json j;
+  j["file"] = "evaluations.csv";
+  j["study_hash"] = hash;
+  j["study_hash_of"] =
+      "the effective study without the optimizer settings, its name and description: a rerun with the same -o "
+      "replays evaluations.csv only while this is unchanged (a bigger budget continues it)";
+  j["tool"] = {{"version", ToolVersion()}, {"git", GitRevision()}};
+  j["format"] =
+      "one header row, `name [unit]` with the unit in SI ([1]: a dimensionless number; no unit: an index, a 0/1 "
+      "indicator, a name or a text), then one row per distinct design in the order it was asked for (the "
+      "baseline first, the sensitivity's designs last); numbers are the shortest decimal that reads back to the "
+      "same double; an empty cell is not available (NaN, or a metric a failed drop did not give)";
+  nlohmann::ordered_json kinds;
+  kinds["index"] = "0 for the baseline (the initial design), then in the order the optimizer asked for the design";
+  kinds["number"] = "a value in the column's unit";
+  kinds["indicator"] = "1 yes, 0 no";
+  kinds["name"] = "one of the names the legend lists for the column";
+  kinds["text"] = "free text (in double quotes when it holds a comma or a quote)";
+  j["kinds"] = kinds;
+  nlohmann::ordered_json names;  // what the indicators and the names stand for
+  names["feasible"] = "1: every scenario simulated, every metric finite and every constraint met within the "
+                      "feasibility tolerance; 0: not";
+  names["thermal_runaway"] = "1: a temperature passed thermal.runaway_temperature in the drop; 0: not";
+  names["is_<state>"] = "1: the drop's whirl_state is <state>; 0: not (usable as constraints)";
+  names["status"] = {{"ok", "every scenario simulated and every metric the objective and constraints need is finite"},
+                     {"failed", "not (the message says why)"}};
+  nlohmann::ordered_json simulation = nlohmann::ordered_json::object();
+  for (const SimulationStatus status : {SimulationStatus::kOk, SimulationStatus::kInvalidInput,
+                                        SimulationStatus::kIntegratorFailure, SimulationStatus::kInterrupted})
+    simulation[SimulationStatusName(status)] =
+        status == SimulationStatus::kOk              ? "the drop ran to its end"
+        : status == SimulationStatus::kInvalidInput  ? "the simulator refused the scenario's parameters"
+        : status == SimulationStatus::kIntegratorFailure ? "the integrator failed (the drop's metrics up to then)"
+                                                         : "the drop was stopped";
+  names["SCENARIO.status"] = simulation;
+  // the whirl state of the settle window (core/metrics.h ClassifyWhirl; the paper's §3)
+  const std::pair<WhirlState, const char*> whirl[] = {
+      {WhirlState::kNoContact, "no radial contact in the settle window"},
+      {WhirlState::kBouncing, "radial contact less than 90 % of the settle window"},
+      {WhirlState::kSynchronousWhirl, "forward whirl, |whirl ratio - 1| <= 0.03: dry-friction (rolling) whirl"},
+      {WhirlState::kSubsynchronousWhip, "forward whirl, whirl ratio < 0.97: dry-friction whip (sliding)"},
+      {WhirlState::kSupersynchronousWhirl, "forward whirl, whirl ratio > 1.03"},
+      {WhirlState::kBackwardWhirl, "whirl against the spin"}};
+  nlohmann::ordered_json states = nlohmann::ordered_json::object();
+  for (const auto& [state, meaning] : whirl) states[WhirlStateName(state)] = meaning;
+  names["SCENARIO.whirl_state"] = states;
+  j["legend"] = names;
+  nlohmann::ordered_json columns = nlohmann::ordered_json::array();
+  for (const Column& column : layout.columns)
+    columns.push_back({{"name", column.name},
+                       {"unit", column.unit.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(column.unit)},
+                       {"kind", ColumnKindName(column.kind)}});
+  j["columns"] = columns;
+  return j.dump(2) + "\n";
+}
+
+// The study hash evaluations.meta.json records, or "" when there is no readable one.
+std::string RecordedHash(const std::filesystem::path& meta_path) {
+  std::ifstream in(meta_path);
+  if (!in) return std::string();
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    const auto it = j.find("study_hash");
+    return it != j.end() && it->is_string() ? it->get<std::string>() : std::string();
+  } catch (const nlohmann::json::exception&) {
+    return std::string();
+  }
+}
+
+// The seeds of an earlier evaluations.csv (its rows past the header), when evaluations.meta.json says this
+// study wrote it.
+std::vector<optim::DesignSeed> ReadSeeds(const std::filesystem::path& path, const std::filesystem::path& meta_path,
+                                         const std::string& hash, const optim::DesignProblem& problem,
+                                         const CsvLayout& layout, std::string* rows_text) {
   std::ifstream in(path);
   std::vector<optim::DesignSeed> seeds;
   if (!in) return seeds;
   std::string line;
   std::getline(in, line);
-  const std::string expected = "# study-hash: " + hash;
-  if (line != expected)
+  if (line.rfind("# study-hash: ", 0) == 0)
     throw InputError(fmt::format(
-        "{}: written by a different study ({}; this study's is {}): the study changed since that run, so its "
+        "{}: written by an earlier tdb (its first line is the study hash; the hash is now in {}), so its "
         "evaluations cannot be replayed; use another -o, or delete the file to start again",
-        path, line.rfind("# study-hash: ", 0) == 0 ? line.substr(14) : "no study hash", hash));
-  std::getline(in, line);
+        path.string(), kMetaFile));
+  const std::string recorded = RecordedHash(meta_path);
+  if (recorded.empty())
+    throw InputError(fmt::format(
+        "{}: {} beside it, which holds the hash of the study that wrote it, is missing or has no study_hash, so "
+        "its evaluations cannot be replayed; use another -o, or delete the file to start again",
+        path.string(), meta_path.filename().string()));
+  if (recorded != hash)
+    throw InputError(fmt::format(
+        "{}: written by a different study (study hash {} in {}; this study's is {}): the study changed since "
+        "that run, so its evaluations cannot be replayed; use another -o, or delete the file to start again",
+        path.string(), recorded, meta_path.filename().string(), hash));
   if (SplitCsvLine(line) != layout.header)
-    throw InputError(fmt::format("{}: its columns do not match this study's; use another -o", path));
+    throw InputError(fmt::format("{}: its columns do not match this study's; use another -o", path.string()));
   const std::size_t n = problem.variables.size();
   const std::size_t first_scenario = 1 + n + 1 + problem.constraints.size() + 3;
   while (std::getline(in, line)) {
@@ -131,7 +286,8 @@ std::vector<optim::DesignSeed> ReadSeeds(const std::string& path, const std::str
     const std::vector<std::string> cells = SplitCsvLine(line);
     if (cells.size() != layout.header.size()) break;  // a torn last line cannot happen (atomic), but be safe
     optim::DesignSeed seed;
-    for (std::size_t j = 0; j < n; ++j) seed.x_si.push_back(ParseCell(cells[1 + j]));
+    // the design exactly as written (the shortest decimal of the double reads back to it bit for bit)
+    for (std::size_t j = 0; j < n; ++j) seed.x_si.push_back(ParseCsvNumber(cells[1 + j]));
     const std::string message = cells[first_scenario - 1];
     std::size_t column = first_scenario;
     for (const auto& scenario : problem.scenarios) {
@@ -139,7 +295,8 @@ std::vector<optim::DesignSeed> ReadSeeds(const std::string& path, const std::str
       outcome.scenario = scenario.name;
       outcome.status = optim::SimulationStatusFromName(cells[column++]).value_or(SimulationStatus::kIntegratorFailure);
       if (!outcome.ok()) outcome.message = message;
-      for (const std::string& m : layout.metric_names) outcome.metrics.emplace_back(m, ParseCell(cells[column++]));
+      for (std::size_t k = 0; k < layout.metric_names.size(); ++k)
+        outcome.metrics.emplace_back(layout.metric_names[k], ParseMetricCell(layout.metric_kinds[k], cells[column++]));
       seed.scenarios.push_back(std::move(outcome));
     }
     seeds.push_back(std::move(seed));
@@ -350,38 +507,46 @@ OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& 
   const std::string hash = Fingerprint(EffectiveStudyYaml(hashed));
 
   const std::filesystem::path csv_path = folder / "evaluations.csv";
+  const std::filesystem::path meta_path = folder / kMetaFile;
   std::string rows;
-  const std::vector<optim::DesignSeed> seeds = ReadSeeds(csv_path.string(), hash, problem, layout, &rows);
-  const std::string header = HeaderText(hash, layout);
+  const std::vector<optim::DesignSeed> seeds = ReadSeeds(csv_path, meta_path, hash, problem, layout, &rows);
+  const std::string header = HeaderText(layout);
   // written with the first evaluation (or at the end), so that a study the baseline shows to be bad input
-  // leaves no file behind
+  // leaves no file behind; the legend with the study hash first, so that an evaluations.csv is never without
+  // the hash that lets a rerun replay it
   bool csv_written = false;
   auto write_csv = [&] {
+    if (!csv_written) WriteFileAtomically(meta_path, MetaText(hash, layout));
     WriteFileAtomically(csv_path, header + rows);
     csv_written = true;
   };
 
+  // the console: a short line now and then (cli/progress_bar.h), not one per design
+  std::vector<std::string> variable_keys;
+  for (const auto& v : problem.variables) variable_keys.push_back(v.name);
+  OptimizationProgress progress(variable_keys);
   const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   const DesignResult result = optim::OptimizeDesign(problem, options, seeds, [&](const optim::DesignEvaluationRecord& r) {
     if (!r.replayed) {
       rows += CsvRow(layout, r);
       write_csv();
     }
     if (run_options.on_evaluation) {
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::string x;
-      for (std::size_t i = 0; i < r.x_si.size(); ++i)
-        x += fmt::format("{}{}={:.4g}", i ? " " : "", problem.variables[i].name, r.x_si[i]);
-      run_options.on_evaluation(fmt::format("tdb: evaluation {:3d}{} {:6.1f} s  J={:<10.6g} {}  {}{}\n", r.index,
-                               r.replayed ? " (replayed)" : "", seconds, r.objective,
-                               r.feasible ? "feasible  " : "infeasible", x,
-                                             r.ok ? std::string() : "  failed: " + r.message));
+      const std::string line = progress.Add(
+          {r.index, r.replayed, r.ok, r.feasible, r.objective, r.x_si, r.message}, elapsed());
+      if (!line.empty()) run_options.on_evaluation(line);
     }
   });
+  if (run_options.on_evaluation)
+    if (const std::string line = progress.Finish(elapsed()); !line.empty()) run_options.on_evaluation(line);
 
   if (result.status == optim::OptimizationStatus::kInvalidInput) {
     std::error_code ignored;
-    if (csv_written && seeds.empty()) std::filesystem::remove(csv_path, ignored);  // only the rejected baseline
+    if (csv_written && seeds.empty()) {  // only the rejected baseline
+      std::filesystem::remove(csv_path, ignored);
+      std::filesystem::remove(meta_path, ignored);
+    }
     std::string message = result.message;
     if (!result.invalid_key.empty() && message.compare(0, result.invalid_key.size() + 2, result.invalid_key + ": ") == 0)
       message.erase(0, result.invalid_key.size() + 2);

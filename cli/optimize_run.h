@@ -1,7 +1,8 @@
 // `tdb run` of a study of kind optimize: the DesignProblem of the study, the optimization through
-// optim::OptimizeDesign, and what it writes in DIR: evaluations.csv (rewritten atomically after every
-// evaluation; its first line `# study-hash: H` fingerprints the effective study without the optimizer settings,
-// so a rerun with the same -o replays it, and refuses to when the study changed), summary.json and best.yaml.
+// optim::OptimizeDesign, and what it writes in DIR: evaluations.csv (a plain CSV, one header row of
+// `name [unit]` and a row per design, rewritten atomically after every evaluation), evaluations.meta.json (its
+// legend and the study hash, the fingerprint of the effective study without the optimizer settings: a rerun
+// with the same -o replays evaluations.csv, and refuses to when the study changed), summary.json and best.yaml.
 #ifndef TDB_CLI_OPTIMIZE_RUN_H_
 #define TDB_CLI_OPTIMIZE_RUN_H_
 
@@ -18,7 +19,8 @@ namespace tdb::cli {
 
 struct OptimizeRunOptions {
   int threads = 0;  // <= 0: all cores
-  // one line per evaluation (index, time, objective, feasibility, design), for a person to follow; may be empty
+  // progress lines for a person to follow (cli/progress_bar.h OptimizationProgress: designs so far, the best
+  // feasible one, how the latest went; at most about one a second); may be empty
   std::function<void(const std::string& line)> on_evaluation;
 };
 

@@ -5,6 +5,9 @@
 
 #include <fmt/format.h>
 
+#include "study/model_keys.h"
+#include "study/units.h"
+
 namespace tdb::cli {
 namespace {
 
@@ -114,6 +117,76 @@ std::string ProgressBar::Duration(double seconds) {
   if (whole < 60) return fmt::format("{} s", whole);
   if (whole < 3600) return fmt::format("{} min {:02} s", whole / 60, whole % 60);
   return fmt::format("{} h {:02} min", whole / 3600, (whole % 3600) / 60);
+}
+
+OptimizationProgress::OptimizationProgress(std::vector<std::string> variables, double interval_s)
+    : variables_(std::move(variables)), interval_s_(interval_s) {}
+
+std::string OptimizationProgress::Add(const Design& design, double elapsed_s) {
+  ++designs_;
+  if (design.replayed) ++replayed_;
+  if (!design.ok) ++failed_;
+  // the best feasible design: the smallest objective (the optimizer's own choice of the optimum, feasible first)
+  if (design.feasible && std::isfinite(design.objective) && (!has_best_ || design.objective < best_.objective)) {
+    best_ = design;
+    has_best_ = true;
+  }
+  latest_ = design;
+  pending_ = true;
+  if (designs_ > 1 && elapsed_s - last_line_s_ < interval_s_) return std::string();
+  return Line(elapsed_s);
+}
+
+std::string OptimizationProgress::Finish(double elapsed_s) { return pending_ ? Line(elapsed_s) : std::string(); }
+
+std::string OptimizationProgress::Line(double elapsed_s) {
+  pending_ = false;
+  last_line_s_ = elapsed_s;
+  std::string line = fmt::format("tdb: {} design{}", designs_, designs_ == 1 ? "" : "s");
+  if (replayed_ > 0) line += fmt::format(" ({} replayed)", replayed_);
+  if (failed_ > 0) line += fmt::format(" ({} failed)", failed_);
+  line += "  " + ProgressBar::Duration(elapsed_s);
+  if (!has_best_) {
+    line += "  no feasible design yet";
+  } else if (best_.index != best_printed_) {
+    line += fmt::format("  best J={:.4g} at #{} ({})", best_.objective, best_.index, DesignText(variables_, best_.x_si));
+    best_printed_ = best_.index;
+  } else {
+    line += fmt::format("  best J={:.4g} at #{} (as before)", best_.objective, best_.index);
+  }
+  if (!latest_.ok) {
+    // the first words of why: the whole message is in evaluations.csv
+    constexpr std::size_t kMessageLength = 60;
+    std::string why = latest_.message;
+    if (why.size() > kMessageLength) {
+      const std::size_t cut = why.rfind(' ', kMessageLength);  // at a word
+      why = why.substr(0, cut == std::string::npos || cut == 0 ? kMessageLength : cut) + "...";
+    }
+    line += fmt::format("  latest #{} failed: {}", latest_.index, why);
+  } else {
+    line += fmt::format("  latest #{} {}", latest_.index, latest_.feasible ? "feasible" : "infeasible");
+  }
+  return line + "\n";
+}
+
+std::string OptimizationProgress::DesignText(const std::vector<std::string>& keys, const std::vector<double>& x_si) {
+  auto last_part = [](const std::string& key) { return key.substr(key.rfind('.') + 1); };
+  std::string text;
+  for (std::size_t i = 0; i < keys.size() && i < x_si.size(); ++i) {
+    std::string label = last_part(keys[i]);
+    for (std::size_t j = 0; j < keys.size(); ++j)
+      if (j != i && last_part(keys[j]) == label) label = keys[i];  // "rotor.x" and "ring.x": the whole keys
+    const study::KeySpec* spec = study::FindKey(keys[i]);
+    std::string value = fmt::format("{:.4g}", x_si[i]);
+    if (spec) {
+      if (const study::Unit* unit = study::EngineeringUnitFor(spec->dimension, x_si[i]))
+        value = fmt::format("{:.4g} {}", (x_si[i] - unit->offset) / unit->scale, unit->name);
+      else if (!spec->SiUnit().empty())
+        value += " " + std::string(spec->SiUnit());
+    }
+    text += (i ? ", " : "") + label + " " + value;
+  }
+  return text;
 }
 
 }  // namespace tdb::cli

@@ -7,9 +7,11 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <limits>
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "study/sweep.h"
 
@@ -67,6 +69,52 @@ class ProgressBar : public study::SweepObserver {
   int total_ = 0, done_ = 0, computed_ = 0;
   std::chrono::steady_clock::time_point phase_start_;
   std::thread ticker_;
+};
+
+// The console of an optimization (cli/optimize_run.cc): a short line now and then instead of one per design —
+// how many designs, the best feasible objective so far with its design in engineering units, and how the
+// latest went, e.g.
+//   tdb: 12 designs  1.3 s  best J=0.05076 at #10 (radial_clearance 0.1815 mm, friction 0.05)  latest #12 infeasible
+// A line is due at the first design, then once `interval_s` has passed since the last one (a batch of
+// evaluations, e.g. Ipopt's finite differences or a replay, arrives within an interval and gives one line;
+// an optimizer whose designs take longer than the interval gets a line per iteration), and at the end. The best
+// design is spelled out only when it changed since the line before. Pure text: the caller prints it.
+class OptimizationProgress {
+ public:
+  struct Design {
+    int index = 0;           // 0: the baseline
+    bool replayed = false;   // from evaluations.csv, not simulated
+    bool ok = false;         // every scenario simulated, the metrics finite
+    bool feasible = false;   // ok and every constraint met
+    double objective = std::numeric_limits<double>::quiet_NaN();  // [1]
+    std::vector<double> x_si;  // [SI] per variable
+    std::string message;       // why not ok
+  };
+
+  // `variables`: the design variables' keys, in the order of Design::x_si (their units from the key table)
+  explicit OptimizationProgress(std::vector<std::string> variables, double interval_s = 1.0);
+
+  // The line to print for one more design, `elapsed_s` after the start, or "" when none is due.
+  std::string Add(const Design& design, double elapsed_s);
+  // The last line, when designs came since the last line; "" otherwise.
+  std::string Finish(double elapsed_s);
+
+  // "radial_clearance 0.1815 mm, radial_stiffness 1e+08 N/m, friction 0.05": each variable by the last part
+  // of its key (the whole key when two share it), in the engineering unit of its dimension (mm, kN, r/min,
+  // degC, MPa), else in SI, with 4 significant digits.
+  static std::string DesignText(const std::vector<std::string>& keys, const std::vector<double>& x_si);
+
+ private:
+  std::string Line(double elapsed_s);
+
+  std::vector<std::string> variables_;
+  double interval_s_;
+  int designs_ = 0, replayed_ = 0, failed_ = 0;
+  bool has_best_ = false;
+  Design best_, latest_;
+  int best_printed_ = -1;  // the index of the best design the last line spelled out
+  bool pending_ = false;   // designs came since the last line
+  double last_line_s_ = 0;
 };
 
 }  // namespace tdb::cli

@@ -1,9 +1,14 @@
-// `tdb run` of kind optimize through the executable: the files it writes, best.yaml repeating the optimum, the
-// resume by replaying evaluations.csv, located errors of the optimize section, and the monotone case.
+// `tdb run` of kind optimize through the executable: the files it writes (evaluations.csv a plain CSV with its
+// legend beside it), best.yaml repeating the optimum, the resume by replaying evaluations.csv, located errors of
+// the optimize section, the monotone case, and the console's progress lines.
 #include <sys/wait.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
+#include <limits>
+#include <random>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -15,8 +20,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "cli/csv.h"
+#include "cli/progress_bar.h"
+#include "core/metrics.h"
 #include "tests/cli/cli_test_support.h"
 
 namespace {
@@ -30,6 +39,13 @@ using tdb_test::RunTdb;
 using tdb_test::Write;
 using Json = nlohmann::json;
 using ::testing::HasSubstr;
+
+// the bits of a double, to compare values exactly (-0 is not 0, as for the cache)
+std::uint64_t Bits(double value) {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &value, sizeof bits);
+  return bits;
+}
 
 // the paper's model sections as an optimize study named `name`, with `section` appended
 std::string OptimizeStudy(const std::string& name, const std::string& section) {
@@ -57,15 +73,23 @@ class OptimizeCliTest : public tdb_test::FolderTest {
     return Tdb({"run", name + ".yaml", "-o", output, "--no-report", "--set", "simulation.duration=" + duration});
   }
 
-  // the data rows of evaluations.csv
+  // the data rows of evaluations.csv (past its one header row)
   std::vector<std::string> Rows(const std::string& output) {
     std::istringstream in(Read(dir_ / output / "evaluations.csv"));
     std::vector<std::string> rows;
     std::string line;
     int n = 0;
     while (std::getline(in, line))
-      if (n++ >= 2 && !line.empty()) rows.push_back(line);
+      if (n++ >= 1 && !line.empty()) rows.push_back(line);
     return rows;
+  }
+
+  // the header's cells of evaluations.csv
+  std::vector<std::string> Header(const std::string& output) {
+    std::istringstream in(Read(dir_ / output / "evaluations.csv"));
+    std::string line;
+    std::getline(in, line);
+    return tdb::cli::SplitCsvLine(line);
   }
 
 };
@@ -79,17 +103,15 @@ TEST_F(OptimizeCliTest, WritesEvaluationsSummaryAndABestStudyThatRepeatsTheOptim
   const Outcome run = RunStudy("opt", OptimizeStudy("opt", WithBudget(8)), "out");
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_THAT(run.out, HasSubstr("peak radial force"));
-  EXPECT_THAT(run.err, HasSubstr("evaluation   0"));
   for (const char* file : {"study.yaml", "evaluations.csv", "summary.json", "best.yaml"})
     EXPECT_TRUE(fs::exists(dir_ / "out" / file)) << file;
 
-  const std::string csv = Read(dir_ / "out" / "evaluations.csv");
-  EXPECT_THAT(csv, HasSubstr("# study-hash: "));
-  for (const char* column : {"index [-]", "tdb.radial_clearance [m]", "tdb.support.radial_stiffness [N/m]",
-                             "objective [-]", "feasible [-]", "status [-]", "drop_3000rpm.peak_radial_force_N [N]",
-                             "drop_3000rpm.temperature_rise_K.inner_ring [K]", "drop_3000rpm.whirl_state [-]"})
-    EXPECT_THAT(csv, HasSubstr(column));
-
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "evaluations.meta.json"));
+  // the console: a short line now and then with the best design in engineering units, no raw SI design
+  EXPECT_THAT(run.err, HasSubstr("tdb: 1 design  "));
+  EXPECT_THAT(run.err, HasSubstr("best J=3.426e+04 at #0 (radial_clearance 0.3 mm, radial_stiffness 8.335e+08 N/m)"));
+  EXPECT_THAT(run.err, HasSubstr("latest #0 feasible"));
+  EXPECT_THAT(run.err, ::testing::Not(HasSubstr("tdb.radial_clearance=")));
   const Json summary = Json::parse(Read(dir_ / "out" / "summary.json"));
   EXPECT_EQ(summary["kind"], "optimize");
   EXPECT_EQ(summary["status"], "ok");
@@ -285,6 +307,216 @@ TEST_F(OptimizeCliTest, TheMonotoneCaseEndsAtTheLowerBound) {
   const double k = o["optimum"]["x"]["tdb.support.axial_stiffness"].get<double>();
   EXPECT_NEAR(std::log10(k), 8.0, 0.02) << k;
   EXPECT_LT(o["optimum"]["objective"].get<double>(), o["baseline"]["objective"].get<double>());
+}
+
+// evaluations.csv is a plain CSV: one header row with the unit of every quantity in the style of
+// timeseries.csv ([N], [J], [s]; [1] for a dimensionless number, no unit for an index, an indicator or a name;
+// never [-]), the whirl state by its name, numbers in their shortest exact form; the study hash and the legend
+// are in evaluations.meta.json.
+TEST_F(OptimizeCliTest, EvaluationsCsvIsAPlainCsvWithUnitsNamesAndExactNumbers) {
+  const Outcome run = RunStudy("plain", OptimizeStudy("plain", WithBudget(6)), "out");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::string csv = Read(dir_ / "out" / "evaluations.csv");
+  ASSERT_FALSE(csv.empty());
+  EXPECT_NE(csv.front(), '#');
+  EXPECT_THAT(csv, ::testing::Not(HasSubstr("\n#")));
+  EXPECT_THAT(csv, ::testing::Not(HasSubstr("[-]")));
+
+  const std::vector<std::string> header = Header("out");
+  auto column = [&](const std::string& name) -> std::size_t {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return i;
+    ADD_FAILURE() << "no column '" << name << "'";
+    return 0;
+  };
+  for (const char* name :
+       {"index", "tdb.radial_clearance [m]", "tdb.support.radial_stiffness [N/m]", "objective [1]", "feasible",
+        "status", "message", "constraint temperature_rise_K.inner_ring <= 40 [K]", "drop_3000rpm.status",
+        "drop_3000rpm.peak_radial_force_N [N]", "drop_3000rpm.temperature_rise_K.inner_ring [K]",
+        "drop_3000rpm.heating_rate_K_per_s.balls [K/s]", "drop_3000rpm.whirl_speed_rad_s [rad/s]",
+        "drop_3000rpm.dissipated_energy.friction_radial [J]", "drop_3000rpm.solver.wall_time_s [s]",
+        "drop_3000rpm.peak_end_face_pv_Pa_m_s [Pa*m/s]", "drop_3000rpm.peak_end_face_power_density_W_m2 [W/m^2]",
+        "drop_3000rpm.whirl_ratio [1]", "drop_3000rpm.min_static_safety [1]", "drop_3000rpm.solver.steps [1]",
+        "drop_3000rpm.whirl_state", "drop_3000rpm.thermal_runaway", "drop_3000rpm.is_synchronous_whirl"})
+    column(name);
+  // every unit is one a reader knows: SI of the quantity, or [1]
+  const std::set<std::string> units = {"m", "N/m", "N", "J", "s", "K", "K/s", "Pa", "rad/s", "Pa*m/s", "W/m^2", "1"};
+  for (const std::string& cell : header) {
+    const std::size_t open = cell.find(" [");
+    if (open == std::string::npos) continue;
+    ASSERT_EQ(cell.back(), ']') << cell;
+    EXPECT_EQ(units.count(cell.substr(open + 2, cell.size() - open - 3)), 1u) << cell;
+  }
+
+  const std::vector<std::string> rows = Rows("out");
+  ASSERT_GE(rows.size(), 6u);
+  const std::size_t whirl = column("drop_3000rpm.whirl_state"), clearance = column("tdb.radial_clearance [m]");
+  const std::size_t force = column("drop_3000rpm.peak_radial_force_N [N]");
+  for (const std::string& row : rows) {
+    const std::vector<std::string> cells = tdb::cli::SplitCsvLine(row);
+    ASSERT_EQ(cells.size(), header.size()) << row;
+    // the category by its name: "synchronous_whirl", not its enum index
+    EXPECT_TRUE(tdb::WhirlStateFromName(cells[whirl]).has_value()) << cells[whirl];
+    // a number written in its shortest exact form: writing the value read back gives the same text, and no
+    // cell has the 17 digits of a fixed precision where fewer do (0.3 mm is "0.0003")
+    for (const std::size_t c : {clearance, force}) {
+      const double value = tdb::cli::ParseCsvNumber(cells[c]);
+      ASSERT_TRUE(std::isfinite(value)) << cells[c];
+      EXPECT_EQ(tdb::cli::CsvNumber(value), cells[c]);
+    }
+  }
+  EXPECT_EQ(tdb::cli::SplitCsvLine(rows[0])[clearance], "0.0003");  // the baseline, 0.3 mm
+
+  // the optimum of summary.json is a row of the file, bit for bit (what the replay keys the cache on)
+  const Json o = Json::parse(Read(dir_ / "out" / "summary.json"))["optimize"];
+  const double best_clearance = o["optimum"]["x"]["tdb.radial_clearance"].get<double>();
+  const double best_stiffness = o["optimum"]["x"]["tdb.support.radial_stiffness"].get<double>();
+  const std::size_t stiffness = column("tdb.support.radial_stiffness [N/m]");
+  int matches = 0;
+  for (const std::string& row : rows) {
+    const std::vector<std::string> cells = tdb::cli::SplitCsvLine(row);
+    matches += Bits(tdb::cli::ParseCsvNumber(cells[clearance])) == Bits(best_clearance) &&
+               Bits(tdb::cli::ParseCsvNumber(cells[stiffness])) == Bits(best_stiffness);
+  }
+  EXPECT_GE(matches, 1);
+
+  // the legend: the study hash, a column entry per header cell with the same unit, and the whirl states
+  const Json meta = Json::parse(Read(dir_ / "out" / "evaluations.meta.json"));
+  EXPECT_TRUE(std::regex_match(meta["study_hash"].get<std::string>(), std::regex("[0-9a-f]{16}"))) << meta["study_hash"];
+  ASSERT_EQ(meta["columns"].size(), header.size());
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    const Json& c = meta["columns"][i];
+    const std::string expected = c["unit"].is_null() ? c["name"].get<std::string>()
+                                                     : c["name"].get<std::string>() + " [" + c["unit"].get<std::string>() + "]";
+    EXPECT_EQ(expected, header[i]);
+  }
+  EXPECT_EQ(meta["columns"][whirl]["kind"], "name");
+  EXPECT_EQ(meta["columns"][column("feasible")]["kind"], "indicator");
+  for (const char* state : {"no_contact", "bouncing", "synchronous_whirl", "subsynchronous_whip",
+                            "supersynchronous_whirl", "backward_whirl"})
+    EXPECT_TRUE(meta["legend"]["SCENARIO.whirl_state"].contains(state)) << state;
+  EXPECT_TRUE(meta["legend"].contains("feasible"));
+}
+
+// A rerun replays every design from the file (no drop simulated, the same optimum to the bit), and refuses an
+// evaluations.csv it cannot vouch for: a changed study, a missing legend, the format of an earlier tdb.
+TEST_F(OptimizeCliTest, TheReplaySkipsEverySimulationAndRefusesWhatItCannotVouchFor) {
+  const std::string yaml = OptimizeStudy("again", WithBudget(6));
+  ASSERT_EQ(RunStudy("again", yaml, "out").status, 0);
+  const std::string csv = Read(dir_ / "out" / "evaluations.csv");
+  const Json first = Json::parse(Read(dir_ / "out" / "summary.json"))["optimize"];
+
+  const Outcome again = RunStudy("again", yaml, "out");
+  ASSERT_EQ(again.status, 0) << again.err;
+  const Json second = Json::parse(Read(dir_ / "out" / "summary.json"))["optimize"];
+  EXPECT_EQ(second["simulated"], 0);
+  EXPECT_EQ(second["simulations"], 0);
+  EXPECT_EQ(second["replayed"], first["evaluations"]);
+  EXPECT_EQ(second["what_holds_the_optimum"]["extra_designs_simulated"], 0);
+  EXPECT_EQ(second["optimum"]["x"], first["optimum"]["x"]);
+  EXPECT_EQ(second["optimum"]["objective"], first["optimum"]["objective"]);
+  EXPECT_EQ(second["optimum"]["scenarios"], first["optimum"]["scenarios"]);  // the metrics, to the bit
+  EXPECT_EQ(Read(dir_ / "out" / "evaluations.csv"), csv);
+  EXPECT_THAT(again.err, HasSubstr(" replayed)"));
+
+  // a changed study (a longer drop) is refused at once, the file untouched
+  const Outcome changed = RunStudy("again", yaml, "out", "0.06");
+  EXPECT_EQ(changed.status, 2);
+  EXPECT_THAT(changed.err, HasSubstr("evaluations.csv: written by a different study"));
+  EXPECT_THAT(changed.err, HasSubstr("the study changed since that run"));
+  EXPECT_EQ(Read(dir_ / "out" / "evaluations.csv"), csv);
+
+  // without its legend the file cannot say which study wrote it
+  const std::string meta = Read(dir_ / "out" / "evaluations.meta.json");
+  fs::remove(dir_ / "out" / "evaluations.meta.json");
+  const Outcome orphan = RunStudy("again", yaml, "out");
+  EXPECT_EQ(orphan.status, 2);
+  EXPECT_THAT(orphan.err, HasSubstr("evaluations.meta.json beside it"));
+  Write(dir_ / "out" / "evaluations.meta.json", meta);
+
+  // the format of an earlier tdb (the hash as a comment line) is refused, saying so
+  Write(dir_ / "out" / "evaluations.csv", "# study-hash: " + meta.substr(meta.find("\"study_hash\": \"") + 15, 16) + "\n" + csv);
+  const Outcome old = RunStudy("again", yaml, "out");
+  EXPECT_EQ(old.status, 2);
+  EXPECT_THAT(old.err, HasSubstr("written by an earlier tdb"));
+}
+
+// Every double is written in a form that reads back to it bit for bit, in no more characters than the
+// shortest such form needs (at most 17 significant digits, "0.1" for 0.1).
+TEST(EvaluationsCsvNumbers, RoundTripExactlyInTheirShortestForm) {
+  using tdb::cli::CsvNumber;
+  using tdb::cli::ParseCsvNumber;
+  EXPECT_EQ(CsvNumber(0.1), "0.1");
+  EXPECT_EQ(CsvNumber(3e-4), "0.0003");
+  EXPECT_EQ(CsvNumber(1e8), "100000000");
+  EXPECT_EQ(CsvNumber(1.0 / 3.0), "0.3333333333333333");
+  EXPECT_EQ(CsvNumber(std::numeric_limits<double>::quiet_NaN()), "");
+  EXPECT_EQ(CsvNumber(std::numeric_limits<double>::infinity()), "");
+  EXPECT_TRUE(std::isnan(ParseCsvNumber("")));
+  EXPECT_TRUE(std::isnan(ParseCsvNumber("ok")));
+  EXPECT_TRUE(std::isnan(ParseCsvNumber("1.5 mm")));
+  EXPECT_EQ(ParseCsvNumber(" 2.5 "), 2.5);
+  std::mt19937_64 random(16);
+  std::vector<double> values = {std::numeric_limits<double>::min(), std::numeric_limits<double>::max(),
+                                std::numeric_limits<double>::denorm_min(), -0.0, 0.15, 5e4, 0.046436143954181};
+  for (int i = 0; i < 20000; ++i) {
+    const std::uint64_t bits = random();
+    double value = 0;
+    std::memcpy(&value, &bits, sizeof value);
+    if (std::isfinite(value)) values.push_back(value);
+  }
+  for (const double value : values) {
+    const std::string text = CsvNumber(value);
+    ASSERT_EQ(Bits(ParseCsvNumber(text)), Bits(value)) << text;
+    // the shortest: the value rounded to one significant digit fewer reads back to another double
+    const std::string mantissa = text.substr(0, text.find_first_of("eE"));
+    std::string digits;
+    for (const char c : mantissa)
+      if (c >= '0' && c <= '9') digits += c;
+    digits.erase(0, digits.find_first_not_of('0'));
+    digits.erase(digits.find_last_not_of('0') + 1);
+    ASSERT_LE(digits.size(), 17u) << text;
+    if (digits.size() > 1) {
+      EXPECT_NE(ParseCsvNumber(fmt::format("{:.{}e}", value, digits.size() - 2)), value) << text;
+    }
+  }
+}
+
+// The console of an optimization: a line at the first design, then at most one per interval (a batch of quick
+// designs gives one line), the best feasible design spelled out when it changed, how the latest went.
+TEST(OptimizationProgressLines, ShortLinesAtMostOncePerInterval) {
+  using Design = tdb::cli::OptimizationProgress::Design;
+  tdb::cli::OptimizationProgress progress({"tdb.radial_clearance", "tdb.support.radial_stiffness", "contact.friction"},
+                                          /*interval_s=*/1.0);
+  std::string line = progress.Add(Design{0, false, true, true, 1.0, {0.3e-3, 8.335e8, 0.15}, ""}, 0.2);
+  EXPECT_EQ(line, "tdb: 1 design  0.2 s  best J=1 at #0 (radial_clearance 0.3 mm, radial_stiffness 8.335e+08 N/m, "
+                  "friction 0.15)  latest #0 feasible\n");
+  // within the interval: nothing, whatever the designs
+  EXPECT_EQ(progress.Add(Design{1, false, true, true, 0.5, {0.2e-3, 5e8, 0.1}, ""}, 0.5), "");
+  EXPECT_EQ(progress.Add(Design{2, false, true, false, 0.1, {0.15e-3, 1e8, 0.05}, ""}, 0.9), "");
+  // past it: the best feasible (#1; the infeasible #2 is lower but does not count), the latest infeasible
+  line = progress.Add(Design{3, false, true, false, 0.2, {0.16e-3, 1e8, 0.05}, ""}, 1.3);
+  EXPECT_EQ(line, "tdb: 4 designs  1.3 s  best J=0.5 at #1 (radial_clearance 0.2 mm, radial_stiffness 5e+08 N/m, "
+                  "friction 0.1)  latest #3 infeasible\n");
+  // the same best again is not spelled out; a failure says why, in its first words
+  line = progress.Add(Design{4, false, false, false, std::nan(""), {0.4e-3, 2e9, 0.3},
+                             "drop_3000rpm: the integrator failed at t = 0.0123 s: too much work, the step shrank"},
+                      2.5);
+  EXPECT_EQ(line, "tdb: 5 designs (1 failed)  2.5 s  best J=0.5 at #1 (as before)  latest #4 failed: "
+                  "drop_3000rpm: the integrator failed at t = 0.0123 s: too...\n");
+  EXPECT_EQ(progress.Finish(2.6), "");  // nothing new since
+  EXPECT_EQ(progress.Add(Design{5, true, true, true, 0.4, {0.25e-3, 4e8, 0.1}, ""}, 2.7), "");
+  EXPECT_EQ(progress.Finish(2.8), "tdb: 6 designs (1 replayed) (1 failed)  2.8 s  best J=0.4 at #5 (radial_clearance "
+                                  "0.25 mm, radial_stiffness 4e+08 N/m, friction 0.1)  latest #5 feasible\n");
+
+  // no feasible design yet; two keys ending alike are named in full; a speed in rpm
+  tdb::cli::OptimizationProgress other({"tdb.support.radial_stiffness", "tdb.balls.radial_stiffness", "rotor.drop_speed"});
+  EXPECT_THAT(other.Add(Design{0, false, true, false, 2.0, {1e8, 2e8, 314.15926535897932}, ""}, 0.1),
+              HasSubstr("no feasible design yet  latest #0 infeasible"));
+  EXPECT_EQ(tdb::cli::OptimizationProgress::DesignText({"tdb.support.radial_stiffness", "tdb.balls.radial_stiffness",
+                                                        "rotor.drop_speed"},
+                                                       {1e8, 2e8, 314.15926535897932}),
+            "tdb.support.radial_stiffness 1e+08 N/m, tdb.balls.radial_stiffness 2e+08 N/m, drop_speed 3000 rpm");
 }
 
 }  // namespace
