@@ -394,6 +394,14 @@ TEST_F(Sweep, ResumeReusesFinishedCasesAndRecomputesChangedOnes) {
   ASSERT_EQ(o.status, 0) << o.err;
   EXPECT_EQ(CasesCounts(o.out).computed, 4);
   const std::string first = Read(dir_ / "out" / "summary.json");
+  // a case record, what a resume reads back: the whirl state by its name, and numbers that are written again as
+  // they were read (shortest round-trip forms; that they are exact shows below, where the summary built from the
+  // records read back equals the first one to the bit)
+  const std::string record = Read(dir_ / "out" / "cases" / "001" / "case.json");
+  const nlohmann::ordered_json parsed = nlohmann::ordered_json::parse(record);
+  EXPECT_TRUE(WhirlStateFromName(parsed["metrics"]["whirl_state"].get<std::string>()).has_value())
+      << parsed["metrics"]["whirl_state"];
+  EXPECT_EQ(parsed.dump(2) + "\n", record);
 
   // an interruption that lost one case: only that one is computed again
   fs::remove_all(dir_ / "out" / "cases" / "002");
