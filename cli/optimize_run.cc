@@ -30,8 +30,6 @@ using optim::DesignPoint;
 using optim::DesignResult;
 using optim::ScenarioOutcome;
 
-std::string Num(double value) { return CsvNumber(value); }
-
 // ---- evaluations.csv and its legend, evaluations.meta.json ----
 //
 // A plain CSV: one header row of `name [unit]` (SI, as timeseries.csv writes them; [1] a dimensionless number;
@@ -142,7 +140,7 @@ CsvLayout Layout(const optim::DesignProblem& problem) {
 
 // A metric's cell: the whirl state by its name, every other metric as a number.
 std::string MetricCell(ColumnKind kind, double value) {
-  if (kind != ColumnKind::kName) return Num(value);
+  if (kind != ColumnKind::kName) return CsvNumber(value);
   if (!std::isfinite(value)) return std::string();
   return WhirlStateName(static_cast<WhirlState>(static_cast<int>(value)));
 }
@@ -156,9 +154,9 @@ double ParseMetricCell(ColumnKind kind, const std::string& cell) {
 std::string CsvRow(const CsvLayout& layout, const optim::DesignEvaluationRecord& r) {
   std::vector<std::string> cells;
   cells.push_back(std::to_string(r.index));
-  for (const double x : r.x_si) cells.push_back(Num(x));
-  cells.push_back(Num(r.objective));
-  for (const double c : r.constraint_values) cells.push_back(Num(c));
+  for (const double x : r.x_si) cells.push_back(CsvNumber(x));
+  cells.push_back(CsvNumber(r.objective));
+  for (const double c : r.constraint_values) cells.push_back(CsvNumber(c));
   cells.push_back(r.feasible ? "1" : "0");
   cells.push_back(r.ok ? "ok" : "failed");
   cells.push_back(CsvField(r.message));
