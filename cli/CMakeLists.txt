@@ -37,6 +37,7 @@ add_library(tdb_cli STATIC
   calibrate_run.cc
   calibrate_section.cc
   catalog_text.cc
+  compare_run.cc
   csv.cc
   effective_study.cc
   json_codec.cc

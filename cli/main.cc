@@ -25,6 +25,7 @@
 #include "cli/atomic_file.h"
 #include "cli/bench.h"
 #include "cli/catalog_text.h"
+#include "cli/compare_run.h"
 #include "cli/effective_study.h"
 #include "cli/embedded_study.h"
 #include "report/gnuplot.h"
@@ -294,6 +295,53 @@ int Report(const std::string& folder, bool pdf, report::Paper paper) {
   }
 }
 
+// `tdb compare`: the runs side by side (cli/compare_run.h) on the terminal, in OUT/compare.json and OUT/report.html.
+struct CompareArguments {
+  std::vector<std::string> folders;
+  std::string output = "runs/compare";
+  bool output_given = false;
+  bool force = false;
+  bool pdf = false;
+  report::Paper paper = report::Paper::kA4;
+};
+
+int Compare(const CompareArguments& arguments) {
+  if (arguments.output_given && arguments.output.empty()) {
+    std::cerr << "tdb compare: -o: the output folder is empty (leave -o out for runs/compare/)\n";
+    return kExitBadInput;
+  }
+  const std::vector<std::filesystem::path> folders(arguments.folders.begin(), arguments.folders.end());
+  const std::filesystem::path out(arguments.output);
+  // what cannot be compared first, then where the comparison cannot go
+  Comparison comparison;
+  try {
+    comparison = CompareRuns(folders);
+  } catch (const InputError& error) {
+    std::cerr << "tdb compare: " << error.what() << "\n";
+    return kExitBadInput;
+  }
+  if (const std::string problem = CompareOutputProblem(out, folders, arguments.force); !problem.empty()) {
+    std::cerr << "tdb compare: " << problem << "\n";
+    return kExitBadInput;
+  }
+  CreateFolder(out);
+  WriteFileAtomically(out / "compare.json", ComparisonJson(comparison));
+  std::cout << ComparisonTable(comparison) << "\ncompare: " << (out / "compare.json").string() << "\n";
+  try {
+    const report::ReportOutcome outcome = report::BuildCompareReport(comparison, out, arguments.paper);
+    std::cout << "report: " << outcome.path.string() << " (" << outcome.plots << " plots)\n";
+    for (const std::string& missing : outcome.missing) std::cerr << "tdb compare: " << missing << "\n";
+    if (arguments.pdf) std::cout << "report: " << report::PrintReportPdf(outcome.path).string() << "\n";
+  } catch (const report::PlotError& e) {
+    std::cerr << "tdb compare: report.html not written: " << e.what() << "\n";
+    return kExitInternal;
+  } catch (const report::PdfError& e) {
+    std::cerr << "tdb compare: report.pdf not written: " << e.what() << "\n";
+    return kExitInternal;
+  }
+  return kExitOk;
+}
+
 int Bench(const std::string& path, int repeat, double duration) {
   const Study study = BenchStudy(DropBenchStudy(path), duration);
   std::vector<BenchRun> runs;
@@ -477,6 +525,22 @@ int Main(int argc, char** argv) {
   report::Paper report_paper = report::Paper::kA4;
   AddPaperOption(report, &report_paper);
 
+  CompareArguments compare_arguments;
+  CLI::App* compare = app.add_subcommand(
+      "compare", "Compare finished runs side by side: the inputs that differ, every metric with its difference "
+                 "against the first run, every verdict, and the drops overlaid; prints a table and writes "
+                 "OUT/report.html and OUT/compare.json. One optimize run alone: its baseline against its optimum.");
+  compare->add_option("DIR", compare_arguments.folders,
+                      "run folders (simulate or optimize runs; of an optimize run among others its optimum is "
+                      "compared)")
+      ->required();
+  compare->add_option("-o,--output", compare_arguments.output, "folder for report.html and compare.json")
+      ->capture_default_str();
+  compare->add_flag("--force", compare_arguments.force,
+                    "write into the -o folder even when it holds a run or the comparison of other runs");
+  compare->add_flag("--pdf", compare_arguments.pdf, "also print the report to report.pdf (needs headless Chromium)");
+  AddPaperOption(compare, &compare_arguments.paper);
+
   std::string keys_pattern;
   CLI::App* keys = app.add_subcommand(
       "keys", "List every model key (unit, default, allowed values, usual span, meaning and source).");
@@ -531,9 +595,9 @@ int Main(int argc, char** argv) {
       ->excludes(bench_rundown_flag);
 
   // CLI11 would say "A subcommand is required" for a misspelt command
-  const std::vector<std::string> commands = {"run", "check", "init", "report", "keys", "metrics", "bench"};
+  const std::vector<std::string> commands = {"run", "check", "init", "report", "compare", "keys", "metrics", "bench"};
   if (argc > 1 && argv[1][0] != '-' && std::find(commands.begin(), commands.end(), argv[1]) == commands.end()) {
-    std::cerr << "tdb: unknown command '" << argv[1] << "' (commands: run, check, init, report, keys, metrics, bench; see tdb --help)\n";
+    std::cerr << "tdb: unknown command '" << argv[1] << "' (commands: run, check, init, report, compare, keys, metrics, bench; see tdb --help)\n";
     return kExitBadInput;
   }
   try {
@@ -545,11 +609,13 @@ int Main(int argc, char** argv) {
   }
 
   run_arguments.output_given = run->count("-o") > 0;
+  compare_arguments.output_given = compare->count("-o") > 0;
   try {
     if (*run) return Run(run_arguments);
     if (*check) return Check(check_study, check_overrides);
     if (*init) return Init(init_file, init_kind, init_force);
     if (*report) return Report(report_folder, report_pdf, report_paper);
+    if (*compare) return Compare(compare_arguments);
     if (*keys) {
       const std::string text = KeysText(keys_pattern);
       if (text.empty()) {

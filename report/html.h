@@ -76,6 +76,10 @@ double StudyValue(const Study& study, const std::string& key);
 enum class Verdict { kPass, kWarn, kFail, kUnknown };
 const char* VerdictText(Verdict verdict);  // "pass", "review", "fail", "not judged" (also the cell's CSS class)
 
+// Escaped text whose key names (materials.max_end_face_power_density) may break after each '.' and '_' that a
+// lowercase letter follows, so that a narrow column wraps them there.
+std::string EscapeWithNameBreaks(const std::string& text);
+
 struct Check {
   std::string what, value, limit;
   Verdict verdict;

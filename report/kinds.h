@@ -35,6 +35,17 @@ PlotSeries OrbitInBore(const Table& series, const std::vector<std::size_t>& rows
 // The clearance circle for an orbit plot [mm], dashed red.
 PlotSeries ClearanceCircle(double radial_clearance_m);
 
+// One channel over the whole drop in `bins` equal stretches of time: per stretch its last value, and the least and
+// largest value in it (from the envelope columns NAME_min, NAME_max where a row has them, the value otherwise),
+// so that a peak of a few samples shows however long the drop. Stretches without a row are left out.
+// `time_scale` scales t (s -> min), `scale` and `offset` the channel. (The whole drop of report/simulate.cc and the
+// overlaid drops of report/compare.cc.)
+struct Binned {
+  std::vector<double> t, value, lo, hi;
+};
+Binned BinChannel(const Table& series, const std::string& name, double time_scale, double scale, double offset,
+                  std::size_t bins);
+
 // `summary` is the run's summary.json, or an empty object when it is missing (then `missing` names it).
 KindReport SimulateReport(const std::filesystem::path& folder, const Study& study, const Json& summary);
 KindReport SweepReport(const std::filesystem::path& folder, const Study& study, const Json& summary);

@@ -9,6 +9,10 @@
 #include <string>
 #include <vector>
 
+namespace tdb::cli {
+struct Comparison;  // cli/compare_run.h
+}
+
 namespace tdb::report {
 
 // The PDF of the report could not be printed (Chromium missing or failing); report.html itself is written.
@@ -30,6 +34,11 @@ enum class Paper { kA4, kLetter };
 // on `paper`. Throws PlotError when gnuplot is missing (naming the package), InputError when DIR holds no run at
 // all (no study.yaml).
 ReportOutcome BuildReport(const std::filesystem::path& run_folder, Paper paper = Paper::kA4);
+
+// Builds and writes OUT/report.html (atomically) of `tdb compare`: the runs side by side (cli/compare_run.h),
+// the drops overlaid from their time series. Throws PlotError when gnuplot is missing.
+ReportOutcome BuildCompareReport(const cli::Comparison& comparison, const std::filesystem::path& out,
+                                 Paper paper = Paper::kA4);
 
 // Prints report.html to report.pdf beside it through headless Chromium, on the paper and with the page header and
 // numbers of its @page rule (BuildReport); returns the PDF's path. Throws PdfError.

@@ -110,12 +110,8 @@ TimeAxis AxisFor(double end_s) {
   return {};
 }
 
-// One channel over the whole drop in `bins` equal stretches of time: per stretch its last value, and the least and
-// largest value in it (from the envelope columns NAME_min, NAME_max where a row has them, the value otherwise),
-// so that a peak of a few samples shows however long the drop. Stretches without a row are left out.
-struct Binned {
-  std::vector<double> t, value, lo, hi;
-};
+}  // namespace
+
 Binned BinChannel(const Table& series, const std::string& name, double time_scale, double scale, double offset,
                   std::size_t bins) {
   Binned out;
@@ -148,6 +144,8 @@ Binned BinChannel(const Table& series, const std::string& name, double time_scal
   }
   return out;
 }
+
+namespace {
 
 constexpr std::size_t kWholeDropBins = 1500;
 

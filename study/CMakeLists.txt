@@ -4,6 +4,7 @@
 add_library(tdb_study STATIC
   calibrate_problem.cc
   calibration_verdicts.cc
+  compare.cc
   metric_catalog.cc
   model_keys.cc
   optimize_problem.cc
