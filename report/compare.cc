@@ -339,7 +339,12 @@ ReportOutcome BuildCompareReport(const cli::Comparison& comparison, const fs::pa
       body += "<h3>The drops overlaid</h3>\n<p>Each drop in its colour of the table above.</p>\n" + PlotsHtml(svgs);
     body += "<h3>Every other metric</h3>\n" + MetricsHtml(g, false);
   }
-  body = MissingHtml(outcome.missing) + body;
+  // what a run did not write, before anything else
+  if (!outcome.missing.empty()) {
+    std::string items;
+    for (const std::string& m : outcome.missing) items += "<li>" + Escape(m) + "</li>";
+    body = "<div class=\"missing\"><b>Not everything could be compared.</b><ul>" + items + "</ul></div>\n" + body;
+  }
   // the provenance of the comparison itself; each run's own is in its folder's report
   const std::string command = cli::CommandLine();
   body += fmt::format("<h2>Provenance</h2>\n<table>\n<tr><td>tool</td><td>tdb {} (git {})</td></tr>\n"
