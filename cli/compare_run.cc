@@ -177,6 +177,13 @@ Comparison CompareRuns(const std::vector<fs::path>& folders) {
   std::vector<LoadedRun> runs;
   for (const fs::path& folder : folders) runs.push_back(LoadRun(folder));
   Comparison comparison;
+  // a run that did not finish is compared by what it computed: say so
+  for (const LoadedRun& r : runs)
+    if (const std::string status = Text(r.summary, "status"); status != "ok")
+      comparison.notes.push_back(fmt::format("{} did not finish (status {}{}): its metrics are those of what it computed, "
+                                             "its verdicts say what was not judged",
+                                             Shown(r.folder), status.empty() ? "not recorded" : status,
+                                             Text(r.summary, "message").empty() ? "" : ": " + Text(r.summary, "message")));
   const bool all_optimize = std::all_of(runs.begin(), runs.end(), [](const LoadedRun& r) { return r.study.kind == StudyKind::kOptimize; });
   for (const LoadedRun& r : runs) {
     ComparedRun c{r.folder, StudyKindName(r.study.kind), r.study.name, Text(r.summary, "status"), "its drop"};

@@ -35,6 +35,11 @@ class ReportCompareTest : public ::testing::Test {
     // the embedded default study, whatever its design question, at 0.2 s drops
     tdb_test::Outcome run = RunTdb(dir_, {"run", "-o", "opt", "--no-report", "--quiet", "--set", "simulation.duration=0.2 s"});
     ASSERT_EQ(run.status, 0) << run.err;
+    // the run-down to thermal runaway (7 s, decimated after its first second) and the optimum at 6000 r/min (0.2 s)
+    run = RunTdb(dir_, {"run", TDB_SOURCE_DIR "/studies/soft_support_6000rpm_rundown.yaml", "-o", "long", "--no-report", "--quiet"});
+    ASSERT_EQ(run.status, 0) << run.err;
+    run = RunTdb(dir_, {"run", "opt/best.yaml", "-o", "best", "--no-report", "--quiet", "--set", "rotor.drop_speed=6000 rpm"});
+    ASSERT_EQ(run.status, 0) << run.err;
     compare_ = RunTdb(dir_, {"compare", "opt", "-o", "cmp"});
     ASSERT_EQ(compare_.status, 0) << compare_.err;
     html_ = Read(dir_ / "cmp" / "report.html");
@@ -119,13 +124,8 @@ TEST_F(ReportCompareTest, TheDropsAreOverlaidInLabelledPlots) {
 }
 
 TEST_F(ReportCompareTest, ALongDecimatedDropIsDrawnAsItsBandAndItsImpactPhase) {
-  // the run-down to thermal runaway (7 s, decimated after its first second) against the 0.2 s optimum
-  tdb_test::Outcome run = RunTdb(dir_, {"run", TDB_SOURCE_DIR "/studies/soft_support_6000rpm_rundown.yaml", "-o",
-                                        "long", "--no-report", "--quiet"});
-  ASSERT_EQ(run.status, 0) << run.err;
+  // the run-down to thermal runaway against the 0.2 s optimum
   ASSERT_THAT(Read(dir_ / "long" / "timeseries.csv").substr(0, 4000), HasSubstr("full_resolution [-]"));
-  run = RunTdb(dir_, {"run", "opt/best.yaml", "-o", "best", "--no-report", "--quiet", "--set", "rotor.drop_speed=6000 rpm"});
-  ASSERT_EQ(run.status, 0) << run.err;
   const tdb_test::Outcome out = RunTdb(dir_, {"compare", "best", "long", "-o", "cmp_long"});
   ASSERT_EQ(out.status, 0) << out.err;
   const std::string html = Read(dir_ / "cmp_long" / "report.html");
@@ -149,6 +149,24 @@ TEST_F(ReportCompareTest, ADropWithoutItsTimeSeriesIsSaidAndTheOthersAreDrawn) {
   const std::string html = Read(dir_ / "cmp_cut" / "report.html");
   EXPECT_THAT(html, HasSubstr("Not everything could be compared."));
   EXPECT_EQ(tdb_test::SvgElements(html).size(), 5 * o["optimum"]["scenarios"].size());  // the baseline still drawn
+}
+
+TEST_F(ReportCompareTest, FourDropsStayLegibleOnScreenAndInPrint) {
+  // a simulate run, a long one and an optimum in each scenario: long labels, so the tables head by letters
+  const tdb_test::Outcome out = RunTdb(dir_, {"compare", "best", "long", "opt", "-o", "cmp_four", "--pdf"});
+  ASSERT_TRUE(out.status == 0 || !tdb_test::ChromiumInstalled()) << out.err;
+  const fs::path report = dir_ / "cmp_four" / "report.html";
+  const std::string html = Read(report);
+  EXPECT_THAT(html, HasSubstr("<th>column</th>"));
+  EXPECT_THAT(html, HasSubstr("<th>B − A</th>"));
+  tdb_test::ExpectPlotTextAtLeastBodyText(html);
+  // printed on A4, every page headed by what is compared and when
+  EXPECT_THAT(html, HasSubstr("@page { size: A4;"));
+  EXPECT_THAT(html, HasSubstr("@top-left { content: \"tdb compare: best, long, opt\""));
+  EXPECT_TRUE(std::regex_search(html, std::regex("@top-right \\{ content: \"compared [0-9]{4}-[0-9]{2}-[0-9]{2}")));
+  if (!tdb_test::ChromiumInstalled()) GTEST_SKIP() << "chromium is not installed: the layout and the PDF are not checked";
+  tdb_test::ExpectLegibleOnScreen(report, dir_ / "scratch");
+  tdb_test::ExpectNoPageShrunk(Read(dir_ / "cmp_four" / "report.pdf"));
 }
 
 }  // namespace
