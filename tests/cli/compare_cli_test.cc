@@ -26,12 +26,9 @@ using tdb_test::Write;
 using Json = nlohmann::json;
 using ::testing::HasSubstr;
 
-// the paper's 3000 r/min drop as an optimization of clearance and friction over two drop speeds: a few designs
-std::string SmallOptimization() {
-  std::string text = Read(TDB_SOURCE_DIR "/studies/paper_3000rpm.yaml");
-  text = std::regex_replace(text, std::regex("\n  name: [^\n]*"), "\n  name: small_design");
-  text = std::regex_replace(text, std::regex("\n  kind: simulate"), "\n  kind: optimize");
-  return text + R"(
+// the optimize section appended to the paper's 3000 r/min drop (run with study.kind=optimize): the clearance and
+// the friction over two drop speeds, a few designs
+const char kSmallOptimization[] = R"(
 optimize:
   scenarios:
     - {name: slow, set: {rotor.drop_speed: 3000 rpm}}
@@ -42,7 +39,6 @@ optimize:
   objective: {terms: [{metric: peak_radial_force_N, weight: 1}], aggregate: max}
   optimizer: {algorithm: LN_COBYLA, max_evaluations: 8}
 )";
-}
 
 // The runs every test compares, made once: the paper's drop at 0.3 and 0.2 mm clearance (0.05 s each), a copy of
 // the first, the small optimization and a simulate run of its best.yaml at the slow scenario's drop speed.
@@ -59,8 +55,9 @@ class CompareCliTest : public ::testing::Test {
       ASSERT_EQ(run.status, 0) << run.err;
     }
     fs::copy(dir_ / "a", dir_ / "a_copy", fs::copy_options::recursive);
-    Write(dir_ / "small.yaml", SmallOptimization());
+    Write(dir_ / "small.yaml", Read(paper) + kSmallOptimization);
     const Outcome optimize = RunTdb(dir_, {"run", "small.yaml", "-o", "opt", "--no-report", "--quiet", "--set",
+                                           "study.kind=optimize", "--set", "study.name=small_design", "--set",
                                            "simulation.duration=0.05 s"});
     ASSERT_EQ(optimize.status, 0) << optimize.err;
     // best.yaml leaves the scenarios' overrides out: the slow scenario's drop speed set again
