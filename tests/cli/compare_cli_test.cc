@@ -55,6 +55,10 @@ class CompareCliTest : public ::testing::Test {
       ASSERT_EQ(run.status, 0) << run.err;
     }
     fs::copy(dir_ / "a", dir_ / "a_copy", fs::copy_options::recursive);
+    // larger balls: the bearing's static load rating, derived from them, follows
+    const Outcome balls = RunTdb(dir_, {"run", paper, "-o", "balls", "--no-report", "--quiet", "--set",
+                                        "simulation.duration=0.05 s", "--set", "tdb.balls.diameter=14 mm"});
+    ASSERT_EQ(balls.status, 0) << balls.err;
     Write(dir_ / "small.yaml", Read(paper) + kSmallOptimization);
     const Outcome optimize = RunTdb(dir_, {"run", "small.yaml", "-o", "opt", "--no-report", "--quiet", "--set",
                                            "study.kind=optimize", "--set", "study.name=small_design", "--set",
@@ -64,6 +68,7 @@ class CompareCliTest : public ::testing::Test {
     const Outcome best = RunTdb(dir_, {"run", "opt/best.yaml", "-o", "best_slow", "--no-report", "--quiet", "--set",
                                        "rotor.drop_speed=3000 rpm"});
     ASSERT_EQ(best.status, 0) << best.err;
+    fs::copy(dir_ / "opt", dir_ / "opt_copy", fs::copy_options::recursive);
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 
@@ -193,6 +198,34 @@ TEST_F(CompareCliTest, TheOptimumAgainstASimulateRunOfBestYamlIsTheSameDrop) {
     EXPECT_NEAR(m["si"][1].get<double>(), m["si"][0].get<double>(), 1e-6 * std::fabs(m["si"][0].get<double>())) << name;
   }
   EXPECT_THAT(out.out, HasSubstr("note: an optimize run is compared by its optimum"));
+}
+
+TEST_F(CompareCliTest, ADerivedDefaultThatFollowsADifferingKeyIsMarkedDerived) {
+  ASSERT_EQ(Compare({"a", "balls", "-o", "cmp_balls"}).status, 0);
+  const Json inputs = CompareJson("cmp_balls")["groups"][0]["inputs"];
+  const Json diameter = Named(inputs, "key", "tdb.balls.diameter");
+  EXPECT_FALSE(diameter["derived"].get<bool>());
+  EXPECT_EQ(diameter["values"][1], "14 mm");
+  const Json rating = Named(inputs, "key", "tdb.balls.static_load_rating");
+  EXPECT_TRUE(rating["derived"].get<bool>());
+  // C0 = f0 Z Dw^2 cos(alpha) (ISO 76): the same balls, 14/12 mm larger, carry (14/12)^2 as much
+  EXPECT_NEAR(std::stod(rating["si"][1].get<std::string>()) / std::stod(rating["si"][0].get<std::string>()),
+              14.0 * 14.0 / (12.0 * 12.0), 0.02);
+}
+
+TEST_F(CompareCliTest, TwoOptimizeRunsAreComparedByTheirOptimaScenarioByScenario) {
+  const Outcome out = Compare({"opt", "opt_copy", "-o", "cmp_two_opt"});
+  ASSERT_EQ(out.status, 0) << out.err;
+  const Json c = CompareJson("cmp_two_opt");
+  ASSERT_EQ(c["groups"].size(), 2u);
+  EXPECT_EQ(c["groups"][0]["title"], "scenario slow");
+  EXPECT_EQ(c["groups"][1]["title"], "scenario fast");
+  for (const Json& group : c["groups"]) {
+    EXPECT_EQ(group["drops"][0]["label"], "opt optimum");
+    EXPECT_EQ(group["drops"][1]["label"], "opt_copy optimum");
+    EXPECT_TRUE(group["inputs_equal"].get<bool>());  // the same optimum
+  }
+  EXPECT_THAT(out.out, HasSubstr("note: each optimize run is compared by its optimum, scenario by scenario"));
 }
 
 TEST_F(CompareCliTest, AMissingFolderExits2WithItsPathAndWritesNothing) {

@@ -141,7 +141,7 @@ TEST_F(TdbCommand, FailOnMakesTheVerdictTheExitCode) {
 TEST_F(TdbCommand, BadCommandLines) {
   Outcome o = Tdb({"frob"});
   EXPECT_EQ(o.status, 2);
-  EXPECT_EQ(o.err, "tdb: unknown command 'frob' (commands: run, check, init, report, keys, metrics, bench; see tdb --help)\n");
+  EXPECT_EQ(o.err, "tdb: unknown command 'frob' (commands: run, check, init, report, compare, keys, metrics, bench; see tdb --help)\n");
   EXPECT_EQ(Tdb({}).status, 2);
   EXPECT_EQ(Tdb({"check"}).status, 2);  // STUDY is required
   o = Tdb({"run", "--threads", "0"});
