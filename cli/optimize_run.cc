@@ -646,14 +646,16 @@ OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& 
   b += fmt::format("  objective: baseline {:.6g} -> optimum {:.6g} ({:+.1f} %)\n", result.baseline.objective,
                    result.optimum.objective, -result.improvement_percent);
   for (std::size_t s = 0; s < problem.scenarios.size(); ++s)
-    b += fmt::format("  {}: peak radial force {:.4g} -> {:.4g} N, inner-ring temperature rise {:.3g} -> {:.3g} K\n",
-                     problem.scenarios[s].name, ScenarioMetric(result.baseline, s, "peak_radial_force_N"),
-                     ScenarioMetric(result.optimum, s, "peak_radial_force_N"),
+    b += fmt::format("  {}: peak radial force {} -> {}, inner-ring temperature rise {:.3g} -> {:.3g} K\n",
+                     problem.scenarios[s].name,
+                     study::ReadableMetricValue("peak_radial_force_N", ScenarioMetric(result.baseline, s, "peak_radial_force_N")),
+                     study::ReadableMetricValue("peak_radial_force_N", ScenarioMetric(result.optimum, s, "peak_radial_force_N")),
                      ScenarioMetric(result.baseline, s, "temperature_rise_K.inner_ring"),
                      ScenarioMetric(result.optimum, s, "temperature_rise_K.inner_ring"));
   std::string x;
   for (std::size_t i = 0; i < result.optimum.x_si.size(); ++i)
-    x += fmt::format("{}{} = {:.5g}", i ? ", " : "", problem.variables[i].name, result.optimum.x_si[i]);
+    x += fmt::format("{}{} = {}", i ? ", " : "", problem.variables[i].name,
+                     study::ReadableKeyValue(problem.variables[i].name, result.optimum.x_si[i]));
   b += "  optimum: " + x + "\n";
   // what holds the optimum, and what the design did to the whirl
   if (result.sensitivity.computed) {

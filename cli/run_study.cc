@@ -77,8 +77,9 @@ RunOutcome RunOptimizeStudy(const Study& study, const std::filesystem::path& fol
   RunOutcome outcome;
   outcome.brief = result.brief;
   outcome.verdict = result.verdict;
-  outcome.files = "study.yaml, evaluations.csv, summary.json, best.yaml, scenarios/NAME/ with the baseline and optimum "
-                  "drops";
+  outcome.files = "study.yaml, evaluations.csv with evaluations.meta.json, summary.json, best.yaml, scenarios/NAME/ with "
+                  "the baseline and optimum drops";
+  if (study.optimize.pareto) outcome.files += ", pareto.csv and pareto/point_K.yaml";
   if (!result.ok) {
     outcome.status = RunStatus::kFailed;
     outcome.problem = "the optimization failed: " + result.message;

@@ -27,7 +27,7 @@ namespace tdb::optim {
 struct DesignEvaluationRecord {
   int index = 0;          // 0 = the baseline (initial design), then in request order
   bool replayed = false;  // from a seed: already in evaluations.csv, do not append it again
-  std::vector<double> x_si;      // [SI] per variable; write with 17 significant digits (it is the cache key)
+  std::vector<double> x_si;      // [SI] per variable; write it so that it reads back exactly (it is the cache key)
   std::vector<double> x_scaled;  // [-] in [0, 1] per variable
   bool ok = false;               // every scenario simulated and every metric needed is finite
   std::string message;           // why not ok
@@ -43,7 +43,7 @@ using DesignObserver = std::function<void(const DesignEvaluationRecord&)>;
 
 // A record of an earlier run to replay: the design in SI (exactly as recorded) and every scenario's outcome
 // (matched by scenario name). Objective and constraints are recomputed from the metrics, so a seed replays
-// exactly what the evaluation gave as long as the metrics round-trip (17 significant digits).
+// exactly what the evaluation gave as long as the metrics round-trip (shortest round-trip numbers).
 struct DesignSeed {
   std::vector<double> x_si;
   std::vector<ScenarioOutcome> scenarios;
