@@ -19,6 +19,8 @@
 #include "cli/sweep_store.h"
 #include "cli/version.h"
 #include "core/simulation.h"
+#include "optim/gradient_probe.h"
+#include "study/optimize_problem.h"
 
 namespace tdb::cli {
 namespace {
@@ -344,6 +346,130 @@ std::string OptimizeBenchTable(const Study& study, const std::vector<OptimizeBen
   out += fmt::format("{:<34}{}\n", "optimum", runs.empty() ? "n/a" : same ? "identical in every run" : "DIFFERS between runs");
   for (const OptimizeBenchRun& run : runs)
     if (run.status != "converged") out += fmt::format("a run ended {}: {}\n", run.status, run.message);
+  return out;
+}
+
+}  // namespace tdb::cli
+
+namespace tdb::cli {
+
+std::string GradientBench(const Study& input, const GradientBenchSettings& settings) {
+  if (input.kind != StudyKind::kOptimize)
+    throw InputError(fmt::format("study.kind: --gradient measures an optimize study's gradient, and this one is of kind '{}'",
+                                 StudyKindName(input.kind)));
+  Study study = input;
+  if (settings.tolerance) study.parameters.options.relative_tolerance = *settings.tolerance;
+  if (settings.duration) study.parameters.options.duration = *settings.duration;
+  if (auto problem = FindProblem(study.parameters.options))
+    throw InputError(fmt::format("--tolerance/--duration: {}: {}", problem->key, problem->message));
+  const optim::DesignProblem problem = BuildDesignProblem(study.optimize, study.parameters);
+  const std::size_t n = problem.variables.size();
+  std::vector<double> x = settings.at;
+  if (x.empty()) {
+    for (const optim::DesignVariable& v : problem.variables) x.push_back(optim::ToScaled(v, v.initial));
+  } else if (x.size() != n) {
+    throw InputError(fmt::format("--at: {} coordinates given, the study has {} design variables", x.size(), n));
+  }
+  const std::vector<std::string> metrics = optim::GradientProbeMetrics();
+  const SimulationOptions& options = problem.simulation;
+
+  std::string out = fmt::format("tdb bench --gradient: {} ({})\n", study.name, VersionLine());
+  out += fmt::format("design x (scaled box coordinates):");
+  for (std::size_t j = 0; j < n; ++j)
+    out += fmt::format(" {} = {:.4g} ({:.4g} SI)", problem.variables[j].name, x[j],
+                       optim::UnclampedSi(problem.variables, x)[j]);
+  out += fmt::format("\nrelative tolerance {:g}, duration {:g} s, output interval {:g} s\n", options.relative_tolerance,
+                     options.duration, options.output_interval);
+
+  optim::CentralDifferenceStudy differences;
+  if (settings.differences) {
+    differences = optim::MeasureCentralDifferences(problem, x, settings.steps, settings.threads);
+    out += fmt::format("central differences: {} drops in {:.1f} s on {} threads\n",
+                       problem.scenarios.size() * (1 + 2 * n * settings.steps.size()), differences.wall_time_s,
+                       settings.threads);
+  }
+  std::vector<optim::SensitivityGradient> sensitivities;
+  if (settings.sensitivities) sensitivities = optim::MeasureSensitivityGradients(problem, x, settings.probe);
+
+  // the probe's value of metric m (NaN where it has none: the peak is not smooth)
+  auto sensitivity = [&](std::size_t s, std::size_t m, std::size_t j) {
+    if (sensitivities.empty() || !sensitivities[s].sensitivities.ok()) return std::nan("");
+    const DropSensitivities& d = sensitivities[s].sensitivities;
+    switch (m) {
+      case 0: return d.ks_radial_gradient[j];
+      case 1: return d.ks_axial_gradient[j];
+      case 2: return d.temperature_rise_gradient[j][kNodeInnerRing];
+      default: return std::nan("");
+    }
+  };
+  auto probe_value = [&](std::size_t s, std::size_t m) {
+    if (sensitivities.empty() || !sensitivities[s].sensitivities.ok()) return std::nan("");
+    const DropSensitivities& d = sensitivities[s].sensitivities;
+    return m == 0 ? d.ks_radial_force_N : m == 1 ? d.ks_axial_force_N
+                                      : m == 2 ? d.temperature_rise_K[kNodeInnerRing] : std::nan("");
+  };
+  for (std::size_t s = 0; s < problem.scenarios.size(); ++s) {
+    for (std::size_t m = 0; m < metrics.size(); ++m) {
+      const double value = settings.differences ? differences.center[s][m] : probe_value(s, m);
+      out += fmt::format("\n{} / {} = {:.6g} (probe: {:.6g}): derivative per scaled unit\n", problem.scenarios[s].name,
+                         metrics[m], value, probe_value(s, m));
+      out += fmt::format("{:<30}", "variable");
+      if (settings.differences)
+        for (double h : settings.steps) out += fmt::format("{:>12}", fmt::format("h={:g}", h));
+      out += fmt::format("{:>12}{:>22}\n", "sensitivity", "closest |cd-s|/|s|");
+      for (std::size_t j = 0; j < n; ++j) {
+        out += fmt::format("{:<30}", problem.variables[j].name);
+        const double sj = sensitivity(s, m, j);
+        double closest = std::nan(""), closest_step = 0;
+        if (settings.differences)
+          for (const optim::CentralDifference& row : differences.rows) {
+            if (row.scenario != s || row.variable != j) continue;
+            out += fmt::format("{:>12.4g}", row.derivative[m]);
+            const double deviation = std::abs(row.derivative[m] - sj) / std::abs(sj);
+            if (std::isfinite(deviation) && !(deviation >= closest)) closest = deviation, closest_step = row.step;
+          }
+        out += fmt::format("{:>12.4g}", sj);
+        out += std::isfinite(closest) ? fmt::format("{:>14.2e} at {:g}\n", closest, closest_step)
+                                      : fmt::format("{:>22}\n", "-");
+      }
+    }
+  }
+  if (!sensitivities.empty()) {
+    out += fmt::format("\nforward sensitivities (CV_STAGGERED, {} parameters, jump conditions {}, sensitivity error "
+                       "control {}):\n",
+                       n, settings.probe.jump_conditions ? "on" : "off", settings.probe.error_control ? "on" : "off");
+    out += fmt::format("{:<16}{:>10}{:>14}{:>17}{:>8}{:>12}{:>12}{:>12}{:>12}{:>12}{:>8}{:>14}\n", "scenario",
+                       "drop [s]", "2n drops [s]", "sensitivity [s]", "ratio", "drop steps", "steps", "drop rhs",
+                       "state rhs", "all rhs", "events", "largest jump");
+    for (const optim::SensitivityGradient& g : sensitivities) {
+      const DropSensitivities& d = g.sensitivities;
+      out += fmt::format("{:<16}{:>10.3f}{:>14.3f}{:>17.3f}{:>8.2f}{:>12}{:>12}{:>12}{:>12}{:>12}{:>8}{:>14.2e}{}\n",
+                         problem.scenarios[g.scenario].name, g.drop_wall_time_s, 2.0 * n * g.drop_wall_time_s,
+                         d.wall_time_s, d.wall_time_s / (2.0 * n * g.drop_wall_time_s), g.drop_steps, d.steps,
+                         g.drop_rhs_evaluations, d.state_rhs_evaluations, d.total_rhs_evaluations, d.events,
+                         d.largest_jump,
+                         d.ok() ? "" : "  FAILED: " + d.message);
+    }
+    // the growth of the tangent: |s_j| in state scales per scaled unit, at decades of time
+    out += "\nsensitivity growth: max_i |dy_i/dx_j| / scale_i along the drop\n";
+    for (const optim::SensitivityGradient& g : sensitivities) {
+      const DropSensitivities& d = g.sensitivities;
+      out += fmt::format("{:<16}{:<30}", problem.scenarios[g.scenario].name, "t [s] ->");
+      std::vector<std::size_t> at;
+      for (double t : {1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3, 1.0, 3.0, 10.0}) {
+        std::size_t k = 0;
+        while (k + 1 < d.norm_times.size() && d.norm_times[k] < t - 1e-12) ++k;
+        if (!d.norm_times.empty() && (at.empty() || k != at.back())) at.push_back(k);
+      }
+      for (std::size_t k : at) out += fmt::format("{:>10.3g}", d.norm_times[k]);
+      out += "\n";
+      for (std::size_t j = 0; j < n && j < d.norms.size(); ++j) {
+        out += fmt::format("{:<16}{:<30}", "", problem.variables[j].name);
+        for (std::size_t k : at) out += fmt::format("{:>10.3g}", d.norms[j][k]);
+        out += "\n";
+      }
+    }
+  }
   return out;
 }
 

@@ -7,11 +7,13 @@
 #define TDB_CLI_BENCH_H_
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cli/study_loader.h"
 #include "core/metrics.h"
+#include "core/sensitivity_probe.h"
 
 namespace tdb::cli {
 
@@ -91,6 +93,25 @@ Study RundownBenchStudy(const std::string& path);
 // 1 s drop's wall time per simulated second from the same call.
 std::string RundownBenchTable(const Study& rundown_study, const std::vector<BenchRun>& rundowns,
                               const Study& drop_study, const std::vector<BenchRun>& drops);
+
+// `tdb bench --gradient`: whether gradients of the design problem are worth their cost (issue 16 item 5). At a
+// design of an optimize study (the embedded default study, or FILE; its initial design, or `at` in scaled box
+// coordinates): every scenario's smooth metrics differentiated by central differences at each step (2 n drops per
+// step and scenario), and by the forward sensitivities of core/sensitivity_probe.h, with the cost of each.
+struct GradientBenchSettings {
+  std::vector<double> steps = {1e-2, 1e-3, 1e-4, 1e-5, 1e-6};  // [scaled] central-difference steps
+  std::optional<double> tolerance;  // simulation.relative_tolerance; empty: the study's
+  std::optional<double> duration;   // [s] simulation.duration; empty: the study's
+  std::vector<double> at;           // [scaled] the design; empty: the study's initial design
+  bool differences = true;          // measure the central differences
+  bool sensitivities = true;        // measure the forward sensitivities
+  SensitivityProbeOptions probe;
+  int threads = 2;                  // for the central differences' drops
+};
+
+// Runs the measurement and returns its tables (one per scenario and metric: the variables against the steps, the
+// sensitivities' value and its relative difference to each step; the cost; the sensitivities' growth).
+std::string GradientBench(const Study& study, const GradientBenchSettings& settings);
 
 // A summary.json text with every "wall_time_s" set to null: what must not differ between two runs.
 std::string WithoutWallTimes(const std::string& summary_json);

@@ -362,6 +362,11 @@ int BenchOptimize(const std::string& path, int repeat, int threads) {
   return kExitOk;
 }
 
+int BenchGradient(const std::string& path, GradientBenchSettings settings) {
+  std::cout << GradientBench(OptimizeBenchStudy(path), settings);
+  return kExitOk;
+}
+
 // CLI11's own range messages print the largest double; say the rule instead
 CLI::Validator AtLeastOne() {
   return CLI::Validator(
@@ -515,6 +520,42 @@ int Main(int argc, char** argv) {
                       "ended, and the 1 s drop's wall time per simulated second from the same call")
           ->excludes(bench_optimize_flag)
           ->excludes(bench_waterfall_flag);
+  // issue 16 item 5: are gradients worth their cost (central differences at several steps, forward sensitivities)
+  bool bench_gradient = false;
+  GradientBenchSettings gradient;
+  bool gradient_no_jumps = false, gradient_no_error_control = false, gradient_no_differences = false,
+       gradient_no_sensitivities = false;
+  double gradient_tolerance = 0;
+  CLI::Option* bench_gradient_flag =
+      bench->add_flag("--gradient", bench_gradient,
+                      "at the initial design of the default study (or --study FILE, or --at): the smooth metrics' "
+                      "central differences at several steps, and the forward sensitivities' gradient with its cost")
+          ->excludes(bench_optimize_flag)
+          ->excludes(bench_waterfall_flag)
+          ->excludes(bench_rundown_flag);
+  bench->add_option("--steps", gradient.steps, "with --gradient: the central-difference steps [scaled box units]")
+      ->delimiter(',')
+      ->needs(bench_gradient_flag);
+  bench->add_option("--at", gradient.at, "with --gradient: the design in scaled box coordinates, e.g. 0.5,0.5,0.5,0.5")
+      ->delimiter(',')
+      ->needs(bench_gradient_flag);
+  bench->add_option("--tolerance", gradient_tolerance, "with --gradient: simulation.relative_tolerance")
+      ->check(Positive())
+      ->needs(bench_gradient_flag);
+  bench->add_flag("--no-jumps", gradient_no_jumps, "with --gradient: carry the sensitivities across events unchanged")
+      ->needs(bench_gradient_flag);
+  bench->add_flag("--no-sensitivity-error-control", gradient_no_error_control,
+                  "with --gradient: leave the sensitivities out of the local error test")
+      ->needs(bench_gradient_flag);
+  bool gradient_forward = false;
+  bench->add_flag("--forward-quotients", gradient_forward,
+                  "with --gradient: forward difference quotients of the right-hand side in the sensitivity equations "
+                  "(1 evaluation each instead of 2)")
+      ->needs(bench_gradient_flag);
+  bench->add_flag("--no-differences", gradient_no_differences, "with --gradient: the sensitivities only")
+      ->needs(bench_gradient_flag);
+  bench->add_flag("--no-sensitivities", gradient_no_sensitivities, "with --gradient: the central differences only")
+      ->needs(bench_gradient_flag);
   bench->add_option("--threads", bench_threads,
                     "with --waterfall: the thread count compared with 1; with --optimize: the threads of the run")
       ->check(AtLeastOne())
@@ -569,6 +610,17 @@ int Main(int argc, char** argv) {
     if (*bench && bench_waterfall)
       return BenchWaterfall(bench_study, bench->count("--repeat") > 0 ? bench_repeat : 3, bench_threads,
                             bench->count("--duration") > 0 ? &bench_duration : nullptr);
+    if (*bench && bench_gradient) {
+      if (bench->count("--tolerance") > 0) gradient.tolerance = gradient_tolerance;
+      if (bench->count("--duration") > 0) gradient.duration = bench_duration;
+      gradient.probe.jump_conditions = !gradient_no_jumps;
+      gradient.probe.error_control = !gradient_no_error_control;
+      gradient.probe.central_differences = !gradient_forward;
+      gradient.differences = !gradient_no_differences;
+      gradient.sensitivities = !gradient_no_sensitivities;
+      gradient.threads = bench_threads;
+      return BenchGradient(bench_study, gradient);
+    }
     if (*bench && bench_rundown) return BenchRundown(bench_study, bench->count("--repeat") > 0 ? bench_repeat : 3);
     if (*bench && bench_optimize)
       return BenchOptimize(bench_study, bench->count("--repeat") > 0 ? bench_repeat : 3, bench_threads);

@@ -9,6 +9,7 @@ add_library(tdb_core STATIC
   multiscale.cc
   parallel_for.cc
   parameters.cc
+  sensitivity_probe.cc
   serial_vector_ops.cc
   simulation.cc
   thermal_network.cc

@@ -9,6 +9,7 @@ add_library(tdb_optim STATIC
   design_review.cc
   evaluator.cc
   finite_difference.cc
+  gradient_probe.cc
   ipopt_adapter.cc
   nlopt_adapter.cc
   optimize_design.cc
