@@ -12,6 +12,7 @@ add_library(tdb_core STATIC
   sensitivity_probe.cc
   serial_vector_ops.cc
   simulation.cc
+  cvodes_common.cc
   thermal_network.cc
   time_series.cc
   touchdown_model.cc

@@ -1,6 +1,6 @@
 // The forward-sensitivity probe (core/sensitivity_probe.h): CVODES with CVodeSensInit1 (CV_STAGGERED) over
-// TouchdownModel, with the jump conditions of the contact events. It repeats of core/simulation.cc only what the
-// drop's trajectory needs (the integrator settings, the structured Newton solve, the contact roots).
+// TouchdownModel, with the jump conditions of the contact events. It shares the structured Newton solve with
+// core/simulation.cc (core/cvodes_common.h) and repeats only the integrator settings and the contact roots.
 #include "core/sensitivity_probe.h"
 
 #include <algorithm>
@@ -19,26 +19,11 @@
 
 #include "core/metrics.h"
 #include "core/serial_vector_ops.h"
-#include "core/small_lu.h"
+#include "core/cvodes_common.h"
 #include "core/touchdown_model.h"
 
 namespace tdb {
 namespace {
-
-// the Newton system of BDF solved through its structure, as in core/simulation.cc (NewtonSystem there): the
-// 11 x 11 rates after eliminating the positions, and the 5 x 5 heat network
-constexpr int kPositions = kVx;
-constexpr int kRates = kFirstTemperature - kPositions;
-using RateMatrix = Eigen::Matrix<double, kRates, kRates>;
-using ThermalMatrix = Eigen::Matrix<double, kThermalNodes, kThermalNodes>;
-constexpr int RateOfPosition(int k) { return k <= kZi ? k : k + 1; }
-
-struct ProbeNewton {
-  Eigen::Matrix<double, kStateSize, kStateSize> jacobian;
-  SmallLu<kRates> lu;
-  SmallLu<kThermalNodes> thermal_lu;
-  double gamma = 0;
-};
 
 struct ProbeData {
   const TouchdownModel* model = nullptr;
@@ -47,7 +32,7 @@ struct ProbeData {
   ContactModes modes;
   // d(impact speed)/dp_j of the last radial and axial onsets (the velocity-scaled laws read the impact speed)
   std::vector<double> d_radial_impact, d_axial_impact;
-  ProbeNewton newton;
+  NewtonSystem newton;
   State scales;
   double directional_step = 1e-6;
   // df/dp_j at one state, reused by the staggered corrector's iterations at that state
@@ -180,53 +165,18 @@ int ProbeLinearSystem(sunrealtype, N_Vector y, N_Vector, SUNMatrix, sunbooleanty
                       sunrealtype gamma, void* user_data, N_Vector, N_Vector, N_Vector) {
   auto* data = static_cast<ProbeData*>(user_data);
   try {
-    ProbeNewton& n = data->newton;
+    NewtonSystem& n = data->newton;
     if (!jok) {
       data->model->Jacobian(N_VGetArrayPointer(y), data->modes, n.jacobian.data());
       *jcur = SUNTRUE;
     } else {
       *jcur = SUNFALSE;
     }
-    const auto b = n.jacobian.block<kRates, kRates>(kPositions, kPositions);
-    const auto a = n.jacobian.block<kRates, kPositions>(kPositions, 0);
-    RateMatrix reduced = RateMatrix::Identity() - gamma * b;
-    for (int k = 0; k < kPositions; ++k) reduced.col(RateOfPosition(k)) -= gamma * gamma * a.col(k);
-    const bool regular =
-        n.lu.Compute(reduced) &&
-        n.thermal_lu.Compute(ThermalMatrix::Identity() - gamma * n.jacobian.block<kThermalNodes, kThermalNodes>(
-                                                                     kFirstTemperature, kFirstTemperature));
-    n.gamma = gamma;
-    return regular ? 0 : 1;
+    return n.Factor(gamma) ? 0 : 1;
   } catch (...) {
     data->error = std::current_exception();
     return -1;
   }
-}
-
-SUNLinearSolver_Type ProbeSolverType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
-SUNLinearSolver_ID ProbeSolverId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
-int ProbeSolverSetup(SUNLinearSolver, SUNMatrix) { return SUNLS_SUCCESS; }
-int ProbeSolverSolve(SUNLinearSolver solver, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
-  const ProbeNewton& n = *static_cast<const ProbeNewton*>(solver->content);
-  const double* rhs = N_VGetArrayPointer(b);
-  double* out = N_VGetArrayPointer(x);
-  std::array<double, kRates> dv;
-  for (int i = 0; i < kRates; ++i) {
-    double sum = 0;
-    for (int k = 0; k < kPositions; ++k) sum += n.jacobian(kPositions + i, k) * rhs[k];
-    dv[i] = rhs[kPositions + i] + n.gamma * sum;
-  }
-  n.lu.SolveInPlace(dv.data());
-  for (int k = 0; k < kPositions; ++k) out[k] = rhs[k] + n.gamma * dv[RateOfPosition(k)];
-  for (int k = 0; k < kRates; ++k) out[kPositions + k] = dv[k];
-  for (int k = 0; k < kThermalNodes; ++k) out[kFirstTemperature + k] = rhs[kFirstTemperature + k];
-  n.thermal_lu.SolveInPlace(out + kFirstTemperature);
-  return SUNLS_SUCCESS;
-}
-int ProbeSolverFree(SUNLinearSolver solver) {
-  solver->content = nullptr;
-  SUNLinSolFreeEmpty(solver);
-  return SUNLS_SUCCESS;
 }
 
 int ProbeRoots(sunrealtype, N_Vector y, sunrealtype* g, void* user_data) {
@@ -265,12 +215,6 @@ class ProbeSession {
   int count = 0;
 };
 
-double ImpactSpeedRadial(const double* y) {
-  const double rho_x = y[kX] - y[kXi], rho_y = y[kY] - y[kYi];
-  const double rho = std::max(std::hypot(rho_x, rho_y), 1e-300);
-  return std::abs(rho_x * (y[kVx] - y[kVxi]) + rho_y * (y[kVy] - y[kVyi])) / rho;
-}
-double ImpactSpeedAxial(const double* y) { return std::abs(y[kVzi] - y[kVz]); }
 
 // KS aggregate of Simulate (KsAggregate) and its derivative along the sample derivatives dv (one row per
 // parameter): dKS = sum_i w_i dv_i - (sum_i w_i v_i - KS) / mean * d(mean), w_i = exp(rho (v_i - peak)) / S,
@@ -372,26 +316,9 @@ DropSensitivities SimulateSensitivities(const ModelParameters& nominal,
     if (flag < 0 && setup_error.empty()) setup_error = std::string(what) + " failed (" + std::to_string(flag) + ")";
   };
   s.memory = CVodeCreate(CV_BDF, s.context);
-  check(CVodeInit(s.memory, ProbeRhs, 0.0, s.y), "CVodeInit");
-  check(CVodeSetUserData(s.memory, &data), "CVodeSetUserData");
-  check(CVodeSVtolerances(s.memory, rtol, s.atol), "CVodeSVtolerances");
-  s.matrix = SUNDenseMatrix(kStateSize, kStateSize, s.context);
-  s.solver = SUNLinSolNewEmpty(s.context);
-  s.solver->content = &data.newton;
-  s.solver->ops->gettype = ProbeSolverType;
-  s.solver->ops->getid = ProbeSolverId;
-  s.solver->ops->setup = ProbeSolverSetup;
-  s.solver->ops->solve = ProbeSolverSolve;
-  s.solver->ops->free = ProbeSolverFree;
-  check(CVodeSetLinearSolver(s.memory, s.solver, s.matrix), "CVodeSetLinearSolver");
-  check(CVodeSetLinSysFn(s.memory, ProbeLinearSystem), "CVodeSetLinSysFn");
-  // the integrator settings of Simulate (docs/MODEL.md §7)
-  check(CVodeSetMaxOrd(s.memory, 2), "CVodeSetMaxOrd");
-  check(CVodeSetJacEvalFrequency(s.memory, 3), "CVodeSetJacEvalFrequency");
-  check(CVodeSetLSetupFrequency(s.memory, 3), "CVodeSetLSetupFrequency");
-  check(CVodeSetMaxNumSteps(s.memory, options.max_steps), "CVodeSetMaxNumSteps");
-  check(CVodeSetMaxStep(s.memory, std::min(1e-3, options.duration)), "CVodeSetMaxStep");
-  check(CVodeSetStopTime(s.memory, options.duration), "CVodeSetStopTime");
+  // as Simulate integrates (docs/MODEL.md §7)
+  InitDropIntegrator(s.memory, s.context, ProbeRhs, &data, s.y, rtol, s.atol, &data.newton, ProbeLinearSystem, options,
+                     &s.matrix, &s.solver, check);
   check(CVodeRootInit(s.memory, kRootSize, ProbeRoots), "CVodeRootInit");
   check(CVodeSensInit1(s.memory, count, CV_STAGGERED, ProbeSensitivityRhs, s.s), "CVodeSensInit1");
   check(CVodeSensSVtolerances(s.memory, rtol, s.s_atol), "CVodeSensSVtolerances");
@@ -515,15 +442,7 @@ DropSensitivities SimulateSensitivities(const ModelParameters& nominal,
     CVodeGetSens(s.memory, &t_sens, s.s);
     const double* y = N_VGetArrayPointer(s.y);
     const ContactModes before = data.modes;
-    ContactModes after = before;
-    if (found[kRootRadialGap] != 0) {
-      after.radial = found[kRootRadialGap] > 0;
-      if (after.radial) after.radial_impact_speed = ImpactSpeedRadial(y);
-    }
-    if (found[kRootAxialGap] != 0) {
-      after.axial = found[kRootAxialGap] > 0;
-      if (after.axial) after.axial_impact_speed = ImpactSpeedAxial(y);
-    }
+    const ContactModes after = ModesAfterRoots(before, found, y);
     if (probe.jump_conditions) {
       // the one-sided limits of the two vector fields: at the located root a gap may be exactly zero, where the
       // new mode's force (c delta' of the linear law) is not switched on yet, so each is taken a hair along the
@@ -556,11 +475,11 @@ DropSensitivities SimulateSensitivities(const ModelParameters& nominal,
         for (int i = 0; i < kStateSize; ++i) dy_event[i] = sj[i] + f_minus[i] * tau_p;
         if (found[kRootRadialGap] > 0)
           data.d_radial_impact[j] = data.Directional<1>(y, dy_event.data(), [&](const double* x) {
-            return Eigen::Matrix<double, 1, 1>(ImpactSpeedRadial(x));
+            return Eigen::Matrix<double, 1, 1>(RadialImpactSpeed(x));
           }, before)[0];
         if (found[kRootAxialGap] > 0)
           data.d_axial_impact[j] = data.Directional<1>(y, dy_event.data(), [&](const double* x) {
-            return Eigen::Matrix<double, 1, 1>(ImpactSpeedAxial(x));
+            return Eigen::Matrix<double, 1, 1>(AxialImpactSpeed(x));
           }, before)[0];
         double jump = 0, size = 1;
         for (int i = 0; i < kStateSize; ++i) {

@@ -24,33 +24,11 @@
 #include "core/drop_recorder.h"
 #include "core/multiscale.h"
 #include "core/serial_vector_ops.h"
-#include "core/small_lu.h"
+#include "core/cvodes_common.h"
 #include "core/touchdown_model.h"
 
 namespace tdb {
 namespace {
-
-// The Newton system of BDF, M = I - gamma J, solved through its structure. With the mechanical state
-// (q, v), q' = P v for the ten positions (P picks their rates; the ring spin has no position state) and
-// v' = a(q, v), eliminating dq leaves the 11 x 11 system (I - gamma B - gamma^2 A P) dv = r_v + gamma A r_q,
-// dq = r_q + gamma P dv, with A = da/dq, B = da/dv. The temperatures form their own 5 x 5 block (the Jacobian
-// leaves out the weak couplings between heat and mechanics, see TouchdownModel::Jacobian). Two small LUs
-// instead of the dense 26 x 26 (docs/MODEL.md §7: the dense linear algebra was three quarters of the time).
-constexpr int kPositions = kVx;                        // q = y[0 .. 9]
-constexpr int kRates = kFirstTemperature - kPositions;  // v = y[10 .. 20]
-using RateMatrix = Eigen::Matrix<double, kRates, kRates>;
-using ThermalMatrix = Eigen::Matrix<double, kThermalNodes, kThermalNodes>;
-
-// Index into v of the rate of position q_k (the ring spin omega_b sits between the inner and outer ring rates).
-constexpr int RateOfPosition(int k) { return k <= kZi ? k : k + 1; }
-
-struct NewtonSystem {
-  Eigen::Matrix<double, kStateSize, kStateSize> jacobian;  // the last J evaluated (kept while CVODES reuses it)
-  SmallLu<kRates> lu;
-  SmallLu<kThermalNodes> thermal_lu;
-  double gamma = 0;
-  long jacobian_evaluations = 0;
-};
 
 // What the CVODES callbacks see. No exception may cross a C callback: they are stored and the callback
 // returns -1 (fatal), then rethrown as a failed status after CVode returns.
@@ -117,60 +95,11 @@ int NewtonLinearSystem(sunrealtype /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix
     } else {
       *jcur = SUNFALSE;
     }
-    const auto b = n.jacobian.block<kRates, kRates>(kPositions, kPositions);
-    const auto a = n.jacobian.block<kRates, kPositions>(kPositions, 0);
-    RateMatrix reduced = RateMatrix::Identity() - gamma * b;
-    for (int k = 0; k < kPositions; ++k) reduced.col(RateOfPosition(k)) -= gamma * gamma * a.col(k);
-    const bool regular =
-        n.lu.Compute(reduced) &&
-        n.thermal_lu.Compute(ThermalMatrix::Identity() - gamma * n.jacobian.block<kThermalNodes, kThermalNodes>(
-                                                                     kFirstTemperature, kFirstTemperature));
-    n.gamma = gamma;
-    return regular ? 0 : 1;  // singular: recoverable, CVODES retries with a smaller step (a smaller gamma)
+    return n.Factor(gamma) ? 0 : 1;  // singular: recoverable, CVODES retries with a smaller step (a smaller gamma)
   } catch (...) {
     data->error = std::current_exception();
     return -1;
   }
-}
-
-// The linear solver object CVODES calls: setup is done in NewtonLinearSystem, solve uses its factorization.
-SUNLinearSolver_Type NewtonSolverType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
-SUNLinearSolver_ID NewtonSolverId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
-int NewtonSolverSetup(SUNLinearSolver, SUNMatrix) { return SUNLS_SUCCESS; }
-int NewtonSolverSolve(SUNLinearSolver solver, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
-  const NewtonSystem& n = *static_cast<const NewtonSystem*>(solver->content);
-  const double* rhs = N_VGetArrayPointer(b);
-  double* out = N_VGetArrayPointer(x);
-  // dv = M_v^-1 (r_v + gamma A r_q), A = da/dq the rows of the rates against the positions
-  std::array<double, kRates> dv;
-  for (int i = 0; i < kRates; ++i) {
-    double sum = 0;
-    for (int k = 0; k < kPositions; ++k) sum += n.jacobian(kPositions + i, k) * rhs[k];
-    dv[i] = rhs[kPositions + i] + n.gamma * sum;
-  }
-  n.lu.SolveInPlace(dv.data());
-  for (int k = 0; k < kPositions; ++k) out[k] = rhs[k] + n.gamma * dv[RateOfPosition(k)];
-  for (int k = 0; k < kRates; ++k) out[kPositions + k] = dv[k];
-  for (int k = 0; k < kThermalNodes; ++k) out[kFirstTemperature + k] = rhs[kFirstTemperature + k];
-  n.thermal_lu.SolveInPlace(out + kFirstTemperature);
-  return SUNLS_SUCCESS;
-}
-int NewtonSolverFree(SUNLinearSolver solver) {
-  solver->content = nullptr;  // the NewtonSystem belongs to the CallbackData
-  SUNLinSolFreeEmpty(solver);
-  return SUNLS_SUCCESS;
-}
-
-SUNLinearSolver MakeNewtonSolver(NewtonSystem* system, SUNContext context) {
-  SUNLinearSolver solver = SUNLinSolNewEmpty(context);
-  if (!solver) return nullptr;
-  solver->content = system;
-  solver->ops->gettype = NewtonSolverType;
-  solver->ops->getid = NewtonSolverId;
-  solver->ops->setup = NewtonSolverSetup;
-  solver->ops->solve = NewtonSolverSolve;
-  solver->ops->free = NewtonSolverFree;
-  return solver;
 }
 
 int DissipationRates(sunrealtype /*t*/, N_Vector y, N_Vector q_dot, void* user_data) {
@@ -527,21 +456,9 @@ SimulationResult Simulate(const ModelParameters& unresolved, const SimulationOpt
   };
   s.memory_ = CVodeCreate(CV_BDF, s.context_);
   check(CVodeSetErrHandlerFn(s.memory_, CollectSolverMessage, &data), "CVodeSetErrHandlerFn");
-  check(CVodeInit(s.memory_, RightHandSide, 0.0, s.y_), "CVodeInit");
-  check(CVodeSetUserData(s.memory_, &data), "CVodeSetUserData");
-  check(CVodeSVtolerances(s.memory_, rtol, s.atol_), "CVodeSVtolerances");
-  s.matrix_ = SUNDenseMatrix(kStateSize, kStateSize, s.context_);
-  s.solver_ = MakeNewtonSolver(&data.newton, s.context_);
-  check(CVodeSetLinearSolver(s.memory_, s.solver_, s.matrix_), "CVodeSetLinearSolver");
-  check(CVodeSetLinSysFn(s.memory_, NewtonLinearSystem), "CVodeSetLinSysFn");
-  // docs/MODEL.md §7: BDF order <= 2 (the rings' lightly damped 7-12 kHz modes make higher orders unstable) and a
-  // fresh Jacobian every few steps (the stiff friction direction turns with the whirl)
-  check(CVodeSetMaxOrd(s.memory_, 2), "CVodeSetMaxOrd");
-  check(CVodeSetJacEvalFrequency(s.memory_, 3), "CVodeSetJacEvalFrequency");
-  check(CVodeSetLSetupFrequency(s.memory_, 3), "CVodeSetLSetupFrequency");
-  check(CVodeSetMaxNumSteps(s.memory_, options.max_steps), "CVodeSetMaxNumSteps");
-  check(CVodeSetMaxStep(s.memory_, std::min(1e-3, options.duration)), "CVodeSetMaxStep");
-  check(CVodeSetStopTime(s.memory_, options.duration), "CVodeSetStopTime");
+  // the structured Newton solve and docs/MODEL.md §7's settings: BDF order <= 2, a fresh Jacobian every few steps
+  InitDropIntegrator(s.memory_, s.context_, RightHandSide, &data, s.y_, rtol, s.atol_, &data.newton, NewtonLinearSystem,
+                     options, &s.matrix_, &s.solver_, check);
   check(CVodeRootInit(s.memory_, kAllRoots, Roots), "CVodeRootInit");
   {
     int directions[kAllRoots];
@@ -746,22 +663,8 @@ SimulationResult Simulate(const ModelParameters& unresolved, const SimulationOpt
       bool mode_root = false;
       for (int k = 0; k < kRootSize; ++k) mode_root = mode_root || found[k] != 0;
       if (mode_root) ++events;
-      if (found[kRootRadialGap] != 0) {
-        data.modes.radial = found[kRootRadialGap] > 0;
-        if (data.modes.radial) {
-          const double rho_x = y[kX] - y[kXi], rho_y = y[kY] - y[kYi];
-          const double rho = std::max(std::hypot(rho_x, rho_y), 1e-300);
-          data.modes.radial_impact_speed =
-              std::abs(rho_x * (y[kVx] - y[kVxi]) + rho_y * (y[kVy] - y[kVyi])) / rho;
-        }
-      }
-      if (found[kRootAxialGap] != 0) {
-        data.modes.axial = found[kRootAxialGap] > 0;
-        if (data.modes.axial) {
-          data.modes.axial_impact_speed = std::abs(y[kVzi] - y[kVz]);
-          if (!std::isfinite(metrics.first_axial_impact_s)) metrics.first_axial_impact_s = t;
-        }
-      }
+      data.modes = ModesAfterRoots(data.modes, found, y);
+      if (found[kRootAxialGap] > 0 && !std::isfinite(metrics.first_axial_impact_s)) metrics.first_axial_impact_s = t;
       reinitialize = mode_root;
       // the end conditions (docs/MODEL.md §14): each root fires once, then falls silent
       if (found[kRootStandstill] != 0) {
