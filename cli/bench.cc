@@ -353,10 +353,16 @@ std::string OptimizeBenchTable(const Study& study, const std::vector<OptimizeBen
 
 namespace tdb::cli {
 
+Study GradientBenchStudy(const std::string& path) {
+  Study study = path.empty() ? LoadEmbeddedDefaultStudy() : LoadStudyFile(path);
+  if (study.kind != StudyKind::kOptimize)
+    throw InputError(fmt::format("{}: study.kind: --gradient measures an optimize study's gradient, and this one is "
+                                 "of kind '{}'",
+                                 path.empty() ? kEmbeddedStudySource : path, StudyKindName(study.kind)));
+  return study;
+}
+
 std::string GradientBench(const Study& input, const GradientBenchSettings& settings) {
-  if (input.kind != StudyKind::kOptimize)
-    throw InputError(fmt::format("study.kind: --gradient measures an optimize study's gradient, and this one is of kind '{}'",
-                                 StudyKindName(input.kind)));
   Study study = input;
   if (settings.tolerance) study.parameters.options.relative_tolerance = *settings.tolerance;
   if (settings.duration) study.parameters.options.duration = *settings.duration;
@@ -370,6 +376,13 @@ std::string GradientBench(const Study& input, const GradientBenchSettings& setti
   } else if (x.size() != n) {
     throw InputError(fmt::format("--at: {} coordinates given, the study has {} design variables", x.size(), n));
   }
+  for (std::size_t j = 0; j < x.size(); ++j)
+    if (!(x[j] >= 0 && x[j] <= 1))
+      throw InputError(fmt::format("--at: coordinate {} ({}) is {}, allowed: 0 ... 1 (the scaled box)", j + 1,
+                                   problem.variables[j].name, x[j]));
+  for (double h : settings.steps)
+    if (!(h > 0 && h <= 0.5))
+      throw InputError(fmt::format("--steps: {} is not a step in the scaled box, allowed: (0, 0.5]", h));
   const std::vector<std::string> metrics = optim::GradientProbeMetrics();
   const SimulationOptions& options = problem.simulation;
 

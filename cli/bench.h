@@ -109,6 +109,9 @@ struct GradientBenchSettings {
   int threads = 2;                  // for the central differences' drops
 };
 
+// The embedded default study, or the optimize study in `path`; throws InputError for another kind.
+Study GradientBenchStudy(const std::string& path);
+
 // Runs the measurement and returns its tables (one per scenario and metric: the variables against the steps, the
 // sensitivities' value and its relative difference to each step; the cost; the sensitivities' growth).
 std::string GradientBench(const Study& study, const GradientBenchSettings& settings);

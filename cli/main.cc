@@ -363,7 +363,7 @@ int BenchOptimize(const std::string& path, int repeat, int threads) {
 }
 
 int BenchGradient(const std::string& path, GradientBenchSettings settings) {
-  std::cout << GradientBench(OptimizeBenchStudy(path), settings);
+  std::cout << GradientBench(GradientBenchStudy(path), settings);
   return kExitOk;
 }
 

@@ -14,12 +14,10 @@
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sundials/sundials_linearsolver.h>
-#include <sunmatrix/sunmatrix_dense.h>
 
+#include "core/cvodes_common.h"
 #include "core/metrics.h"
 #include "core/serial_vector_ops.h"
-#include "core/cvodes_common.h"
 #include "core/touchdown_model.h"
 
 namespace tdb {
@@ -35,6 +33,7 @@ struct ProbeData {
   NewtonSystem newton;
   State scales;
   double directional_step = 1e-6;
+  bool central = true;  // central quotients (SensitivityProbeOptions::central_differences), else forward ones
   // df/dp_j at one state, reused by the staggered corrector's iterations at that state
   State cached_state;
   bool cache_valid = false;
@@ -120,7 +119,6 @@ struct ProbeData {
     }
     cache_valid = true;
   }
-  bool central = true;
 };
 
 int ProbeRhs(sunrealtype, N_Vector y, N_Vector ydot, void* user_data) {
@@ -271,11 +269,20 @@ DropSensitivities SimulateSensitivities(const ModelParameters& nominal,
       return result;
     }
   }
-  if (n == 0) {
+  auto refuse = [&result](const std::string& why) {
     result.status = SimulationStatus::kInvalidInput;
-    result.message = "no parameters to differentiate by";
+    result.message = why;
     return result;
-  }
+  };
+  if (n == 0) return refuse("no parameters to differentiate by");
+  for (const ParameterPerturbation& p : parameters)
+    if (!(p.step > 0)) return refuse(p.name + ": the difference step must be > 0");
+  // the probe integrates in full, as Simulate does up to 2 s (docs/MODEL.md §14.3)
+  if (options.integration == TimeIntegration::kMultiscale ||
+      (options.integration == TimeIntegration::kAuto &&
+       (options.until != RunUntil::kDuration || options.duration > 2.0)))
+    return refuse("simulation.integration: the sensitivity probe integrates a drop in full; a drop Simulate "
+                  "integrates by the multiscale scheme (longer than 2 s, or to standstill or a speed) is not one");
   const TouchdownModel model(resolved[0]);
   ProbeData data;
   data.model = &model;
@@ -331,8 +338,6 @@ DropSensitivities SimulateSensitivities(const ModelParameters& nominal,
 
   // the output grid's contact forces and their derivatives, and the temperatures' peaks with theirs
   const double dt = options.output_interval;
-  const double ambient = resolved[0].thermal.ambient_temperature;
-  (void)ambient;
   std::vector<double> radial, axial;
   std::vector<std::vector<double>> d_radial(n), d_axial(n);
   result.temperature_rise_K.fill(-1e300);

@@ -111,5 +111,24 @@ TEST(GradientProbe, JumpConditionsWhereTheContactForceJumpsAtOnset) {
   }
 }
 
+TEST(GradientProbe, RefusesWhatItCannotDifferentiate) {
+  ModelParameters model;
+  ParameterPerturbation friction{"contact.friction", model, model, 1e-6};
+  friction.plus.contact.friction += 1e-6;
+  friction.minus.contact.friction -= 1e-6;
+  SimulationOptions options;
+  // a drop Simulate integrates by the multiscale scheme (docs/MODEL.md §14.3) is not the probe's full integration
+  options.duration = 3.0;
+  const DropSensitivities long_drop = SimulateSensitivities(model, {friction}, options);
+  EXPECT_EQ(long_drop.status, SimulationStatus::kInvalidInput);
+  EXPECT_NE(long_drop.message.find("multiscale"), std::string::npos) << long_drop.message;
+  options.duration = 0.01;
+  EXPECT_EQ(SimulateSensitivities(model, {}, options).status, SimulationStatus::kInvalidInput);
+  friction.step = 0;
+  const DropSensitivities no_step = SimulateSensitivities(model, {friction}, options);
+  EXPECT_EQ(no_step.status, SimulationStatus::kInvalidInput);
+  EXPECT_NE(no_step.message.find("contact.friction"), std::string::npos) << no_step.message;
+}
+
 }  // namespace
 }  // namespace tdb::optim
