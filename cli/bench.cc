@@ -461,7 +461,10 @@ std::string GradientBench(const Study& input, const GradientBenchSettings& setti
                          d.wall_time_s, d.wall_time_s / (2.0 * n * g.drop_wall_time_s), g.drop_steps, d.steps,
                          g.drop_rhs_evaluations, d.state_rhs_evaluations, d.total_rhs_evaluations, d.events,
                          d.largest_jump,
-                         d.ok() ? "" : "  FAILED: " + d.message);
+                         (d.repeated_roots > 0 ? fmt::format("  ({} roots found again at their event, ignored)",
+                                                             d.repeated_roots)
+                                               : std::string()) +
+                             (d.ok() ? "" : "  FAILED: " + d.message));
     }
     // the growth of the tangent: |s_j| in state scales per scaled unit, at decades of time
     out += "\nsensitivity growth: max_i |dy_i/dx_j| / scale_i along the drop\n";
