@@ -9,8 +9,10 @@ add_library(tdb_core STATIC
   multiscale.cc
   parallel_for.cc
   parameters.cc
+  sensitivity_probe.cc
   serial_vector_ops.cc
   simulation.cc
+  cvodes_common.cc
   thermal_network.cc
   time_series.cc
   touchdown_model.cc
