@@ -87,6 +87,14 @@ std::string Percent(const Json& value) {
   return value.is_number() ? fmt::format("{:+.1f} %", value.get<double>()) : "n/a";
 }
 
+// A linear estimate of the objective's change, flagged where it exceeds the objective itself (it would take a
+// positive objective below zero): there it says the objective falls steeply, not by how much.
+std::string EstimatePercent(const Json& value) {
+  const std::string text = Percent(value);
+  return value.is_number() && std::abs(value.get<double>()) > 100 ? text + "<br><small>beyond the linear range</small>"
+                                                                     : text;
+}
+
 std::string Text(const Json& object, const char* key) {
   const Json value = object.value(key, Json());
   return value.is_string() ? value.get<std::string>() : "";
@@ -115,7 +123,7 @@ std::string HoldsHtml(const Study& study, const Json& o) {
                           Escape(key), bound, Number(v.value("bound_value", Json())), Escape(UnitOf(key)),
                           Number(v.value("slope_into_box", Json())),
                           Number(v.value("relaxed_bound", Json())) + " " + Escape(UnitOf(key)),
-                          Percent(v.value("objective_change_if_relaxed_percent", Json())));
+                          EstimatePercent(v.value("objective_change_if_relaxed_percent", Json())));
     }
     std::string active;
     for (const Json& c : holds.value("constraints", Json::array())) {
@@ -125,7 +133,7 @@ std::string HoldsHtml(const Study& study, const Json& o) {
       rows += fmt::format("<tr><td>constraint {}</td><td>active at its limit {}</td><td class=\"num\">{} (multiplier)</td>"
                           "<td class=\"num\">limit {}</td><td class=\"num\"><b>{}</b></td></tr>\n",
                           Escape(metric), Number(c.value("limit", Json())), Number(c.value("multiplier", Json())),
-                          Number(c.value("relaxed_limit", Json())), Percent(c.value("objective_change_if_relaxed_percent", Json())));
+                          Number(c.value("relaxed_limit", Json())), EstimatePercent(c.value("objective_change_if_relaxed_percent", Json())));
     }
     const std::size_t n = study.optimize.variables.size();
     if (held.empty() && active.empty())
@@ -134,7 +142,8 @@ std::string HoldsHtml(const Study& study, const Json& o) {
     else
       html += fmt::format("<p>The optimum is held by {}{}{}. What relaxing each by 10 % would buy, estimated "
                           "linearly from the slope at the optimum (an estimate, not a new optimization: the objective "
-                          "may bend, and another bound or constraint may take over):</p>\n",
+                          "may bend, and another bound or constraint may take over; an estimate beyond −100 % says only that the objective "
+                          "falls steeply there, a run with the bound or limit relaxed says by how much):</p>\n",
                           held.empty() ? "" : fmt::format("the box: {} of {} design variables on a bound ({})",
                                                           held_count, n, Escape(held)),
                           !held.empty() && !active.empty() ? "; and by " : "",
