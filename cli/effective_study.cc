@@ -1,5 +1,6 @@
 #include "cli/effective_study.h"
 
+#include <cmath>
 #include <string_view>
 #include <vector>
 
@@ -179,6 +180,35 @@ std::string EngineeringList(const std::string& key, const std::vector<double>& v
   return list;
 }
 
+// `optimize.uncertain` of a robust design, in SI (written only when the study has one: it is part of the study's
+// fingerprint, so that a changed sample set is not replayed from an earlier run's evaluations)
+std::string UncertainSectionYaml(const OptimizeUncertaintyDef& u) {
+  std::string out;
+  auto line = [&](const std::string& text, const std::string& comment) {
+    out += comment.empty() ? text + "\n" : fmt::format("{:<60} # {}\n", text, comment);
+  };
+  auto bound = [](double value) { return std::isfinite(value) ? FormatNumber(value) : std::string(); };
+  line("  uncertain:", "robust design: every design judged over a fixed sample set of these keys");
+  line("    parameters:", "[SI] {key, lower, upper} uniform, or {key, mean, std} normal (lower/upper: truncation)");
+  for (const OptimizeUncertainDef& p : u.parameters) {
+    std::string fields = "key: " + p.key;
+    if (p.normal) fields += ", mean: " + FormatNumber(p.mean) + ", std: " + FormatNumber(p.std_dev);
+    if (std::isfinite(p.lower)) fields += ", lower: " + bound(p.lower);
+    if (std::isfinite(p.upper)) fields += ", upper: " + bound(p.upper);
+    line("      - {" + fields + "}", "");
+  }
+  line("    samples: " + std::to_string(u.samples), "the sample set's size");
+  line(std::string("    sampling: ") + optim::SamplingName(u.sampling), "lhs (Latin hypercube) | sobol (digitally shifted)");
+  line("    seed: " + std::to_string(u.seed), "the same seed, the same samples");
+  line(fmt::format("    aggregate: {{objective: {}, constraints: {}}}", optim::SampleAggregationName(u.objective.aggregation),
+                   optim::SampleAggregationName(u.constraints.aggregation)),
+       "worst | mean | quantile, over the samples");
+  if (u.objective.aggregation == optim::SampleAggregation::kQuantile ||
+      u.constraints.aggregation == optim::SampleAggregation::kQuantile)
+    line("    quantile: " + FormatNumber(u.objective.quantile), "[-] the level of aggregate: quantile");
+  return out;
+}
+
 std::string OptimizeSectionYaml(const OptimizeDefinition& d, bool example) {
   std::string out = "\n";
   auto line = [&](const std::string& text, const std::string& comment) {
@@ -221,6 +251,7 @@ std::string OptimizeSectionYaml(const OptimizeDefinition& d, bool example) {
                        c.aggregate ? std::string(", aggregate: ") + optim::AggregationName(*c.aggregate) : std::string()),
            "");
   }
+  if (!d.uncertain.parameters.empty()) out += UncertainSectionYaml(d.uncertain);
   line("  optimizer:", "LN_COBYLA | LN_BOBYQA | LN_SBPLX | LN_NELDERMEAD | GN_DIRECT_L | GN_CRS2_LM | GN_ISRES | "
                        "GN_MLSL_LDS | AUGLAG | IPOPT");
   line(std::string("    algorithm: ") + optim::AlgorithmName(d.algorithm), "");

@@ -20,6 +20,7 @@
 #include "cli/version.h"
 #include "core/parallel_for.h"
 #include "optim/optimize_design.h"
+#include "optim/uncertainty.h"
 #include "study/optimize_problem.h"
 
 namespace tdb::cli {
@@ -334,6 +335,118 @@ nlohmann::ordered_json WhirlJson(const DesignResult& result) {
   return j;
 }
 
+// Robust design: the nominal and the robust optimum over the samples, for a person.
+std::string RobustBrief(const optim::DesignProblem& problem, const DesignResult& result) {
+  const optim::RobustComparison& r = result.robust;
+  const optim::SampleLayout& layout = problem.samples;
+  std::string b = fmt::format("  robust design over {} samples ({} of the objective, {} of the constraints):\n",
+                              layout.samples, optim::SampleAggregationName(layout.objective.aggregation),
+                              optim::SampleAggregationName(layout.constraints.aggregation));
+  if (!r.computed) return b + "    no nominal optimum to compare: " + r.message + "\n";
+  auto line = [&](const char* what, const DesignPoint& point) {
+    std::string x;
+    for (std::size_t i = 0; i < point.x_si.size(); ++i)
+      x += fmt::format("{}{} = {:.5g}", i ? ", " : "", problem.variables[i].name, point.x_si[i]);
+    std::string metrics;
+    for (const optim::ObjectiveTerm& term : problem.objective.terms)
+      for (const optim::MetricSpread& s : optim::SpreadOverSamples(problem, point.scenarios, term.metric, 1.0))
+        metrics += fmt::format("; {} {} {:.4g} nominal, {:.4g}..{:.4g} over the samples", s.scenario, term.metric,
+                               s.nominal, s.min, s.max);
+    return fmt::format("    {}: J = {:.6g}{} ({}){}\n", what, point.objective, point.feasible ? "" : " INFEASIBLE", x,
+                       metrics);
+  };
+  b += line("nominal optimum", r.nominal_optimum);
+  b += line("robust optimum ", result.optimum);
+  return b + fmt::format("    (the nominal optimization: {} designs, {} simulated, {:.1f} s)\n", r.nominal_evaluations,
+                         r.nominal_simulated, r.nominal_wall_time_s);
+}
+
+// Robust design (optim/uncertainty.h): the uncertainty and its sample set, the nominal run, and for the baseline,
+// the nominal optimum and the robust optimum the objective over the samples and every objective and constraint
+// metric per scenario over them (nominal value, min, median, the quantile, max, each sample): what robustness costs
+// at the nominal values and buys over the samples.
+nlohmann::ordered_json RobustJson(const OptimizeDefinition& definition, const optim::DesignProblem& problem,
+                                  const DesignResult& result) {
+  const optim::SampleLayout& layout = problem.samples;
+  const OptimizeUncertaintyDef& u = definition.uncertain;
+  const double q = layout.objective.aggregation == optim::SampleAggregation::kQuantile ? layout.objective.quantile
+                                                                                      : layout.constraints.quantile;
+  nlohmann::ordered_json j;
+  nlohmann::ordered_json parameters = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < layout.parameters.size(); ++i)
+    parameters.push_back({{"key", layout.parameters[i]}, {"distribution", layout.distributions[i]}});
+  j["parameters"] = parameters;
+  j["samples"] = layout.samples;
+  j["sampling"] = optim::SamplingName(u.sampling);
+  j["seed"] = u.seed;
+  j["aggregate"] = {{"objective", optim::SampleAggregationName(layout.objective.aggregation)},
+                    {"constraints", optim::SampleAggregationName(layout.constraints.aggregation)}};
+  j["quantile"] = q;
+  nlohmann::ordered_json values = nlohmann::ordered_json::array();
+  for (const std::vector<double>& sample : layout.values) {
+    nlohmann::ordered_json v = nlohmann::ordered_json::object();
+    for (std::size_t i = 0; i < sample.size() && i < layout.parameters.size(); ++i) v[layout.parameters[i]] = sample[i];
+    values.push_back(v);
+  }
+  j["sample_values"] = values;
+  const optim::RobustComparison& r = result.robust;
+  j["nominal_run"] = {{"computed", r.computed},
+                      {"message", r.message},
+                      {"status", optim::OptimizationStatusName(r.nominal_status)},
+                      {"algorithm", r.nominal_algorithm},
+                      {"evaluations", r.nominal_evaluations},
+                      {"simulated", r.nominal_simulated},
+                      {"wall_time_s", r.nominal_wall_time_s},
+                      {"objective_nominal", NumberJson(r.nominal_objective)},
+                      {"optimum_simulated_over_samples", r.nominal_optimum_simulated}};
+  // the metrics shown: the objective's terms, then the constraints', each once
+  std::vector<std::pair<std::string, std::string>> shown;  // metric, role
+  auto show = [&](const std::string& metric, const std::string& role) {
+    for (const auto& [m, existing] : shown)
+      if (m == metric) return;
+    shown.emplace_back(metric, role);
+  };
+  for (const optim::ObjectiveTerm& term : problem.objective.terms) show(term.metric, "objective");
+  for (const optim::MetricConstraint& c : problem.constraints)
+    show(c.metric, fmt::format("constraint {} {}", optim::ConstraintSenseName(c.sense), FormatNumber(c.limit)));
+  auto spread = [&](const optim::MetricSpread& s) {
+    nlohmann::ordered_json samples = nlohmann::ordered_json::array();
+    for (double v : s.samples) samples.push_back(NumberJson(v));
+    return nlohmann::ordered_json{{"nominal", NumberJson(s.nominal)}, {"min", NumberJson(s.min)},
+                                  {"median", NumberJson(s.median)},   {"quantile", NumberJson(s.quantile)},
+                                  {"max", NumberJson(s.max)},         {"samples", samples}};
+  };
+  auto design = [&](const DesignPoint& point) {
+    nlohmann::ordered_json d;
+    nlohmann::ordered_json x = nlohmann::ordered_json::object();
+    for (std::size_t i = 0; i < point.x_si.size() && i < result.variable_names.size(); ++i)
+      x[result.variable_names[i]] = NumberJson(point.x_si[i]);
+    d["x"] = x;
+    d["ok"] = point.ok;
+    d["objective"] = NumberJson(point.objective);
+    d["feasible"] = point.feasible;
+    const std::vector<double> objectives = optim::SampleObjectives(problem, result.references, point.scenarios);
+    nlohmann::ordered_json per_sample = nlohmann::ordered_json::array();
+    for (double v : objectives) per_sample.push_back(NumberJson(v));
+    d["sample_objectives"] = per_sample;
+    nlohmann::ordered_json metrics = nlohmann::ordered_json::object();
+    for (const auto& [metric, role] : shown) {
+      nlohmann::ordered_json scenarios = nlohmann::ordered_json::object();
+      for (const optim::MetricSpread& s : optim::SpreadOverSamples(problem, point.scenarios, metric, q))
+        scenarios[s.scenario] = spread(s);
+      metrics[metric] = {{"unit", MetricUnit(metric)}, {"role", role}, {"scenarios", scenarios}};
+    }
+    d["metrics"] = metrics;
+    return d;
+  };
+  nlohmann::ordered_json designs;
+  designs["baseline"] = design(result.baseline);
+  if (r.computed) designs["nominal_optimum"] = design(r.nominal_optimum);
+  designs["robust_optimum"] = design(result.optimum);
+  j["designs"] = designs;
+  return j;
+}
+
 }  // namespace
 
 OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& folder,
@@ -405,9 +518,11 @@ OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& 
   o["wall_time_s"] = result.wall_time_s;
   o["evaluations_per_second"] = NumberJson(result.evaluations_per_second);
   o["objective"] = {{"terms", result.term_metrics}, {"aggregate", result.aggregation}, {"references", result.references}};
-  const std::vector<SimulationResult> runs = SimulateScenarioDrops(problem, result, run_options.threads);
-  const auto baseline_verdicts = ScenarioVerdicts(problem, result, runs, 0);
-  const auto optimum_verdicts = ScenarioVerdicts(problem, result, runs, 1);
+  // the drops with their histories and verdicts: of the study's scenarios (a robust problem's nominal cases)
+  const optim::DesignProblem shown = optim::NominalProblem(problem);
+  const std::vector<SimulationResult> runs = SimulateScenarioDrops(shown, result, run_options.threads);
+  const auto baseline_verdicts = ScenarioVerdicts(shown, result, runs, 0);
+  const auto optimum_verdicts = ScenarioVerdicts(shown, result, runs, 1);
   o["baseline"] = PointJson(result, result.baseline, problem);
   o["optimum"] = PointJson(result, result.optimum, problem);
   std::vector<std::pair<std::string, std::vector<study::Verdict>>> sets;
@@ -433,6 +548,7 @@ OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& 
   o["constraints"] = constraints;
   o["what_holds_the_optimum"] = HoldsJson(problem, result);
   o["whirl"] = WhirlJson(result);
+  if (problem.samples.robust()) o["robust"] = RobustJson(study.optimize, problem, result);
   summary["optimize"] = o;
   summary["verdict"] = study::VerdictStateName(study::WorstState(verdicts));
   summary["verdicts"] = VerdictsJson(verdicts);
@@ -450,7 +566,7 @@ OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& 
     WriteFileAtomically(folder / "best.yaml", EffectiveStudyYaml(best));
   }
   WriteFileAtomically(folder / "summary.json", summary.dump(2) + "\n");
-  WriteScenarioTraces(problem, runs, folder, run_options.threads);
+  WriteScenarioTraces(shown, runs, folder, run_options.threads);
 
   OptimizeRunOutcome outcome;
   outcome.verdict = study::WorstState(verdicts);
@@ -462,7 +578,7 @@ OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& 
                    result.wall_time_s, result.replayed, result.simulated);
   b += fmt::format("  objective: baseline {:.6g} -> optimum {:.6g} ({:+.1f} %)\n", result.baseline.objective,
                    result.optimum.objective, -result.improvement_percent);
-  for (std::size_t s = 0; s < problem.scenarios.size(); ++s)
+  for (std::size_t s = 0; s < shown.scenarios.size(); ++s)
     b += fmt::format("  {}: peak radial force {:.4g} -> {:.4g} N, inner-ring temperature rise {:.3g} -> {:.3g} K\n",
                      problem.scenarios[s].name, ScenarioMetric(result.baseline, s, "peak_radial_force_N"),
                      ScenarioMetric(result.optimum, s, "peak_radial_force_N"),
@@ -502,6 +618,7 @@ OptimizeRunOutcome RunOptimize(const Study& study, const std::filesystem::path& 
     }
   }
   if (!result.whirl.summary.empty()) b += "  " + result.whirl.summary + "\n";
+  if (problem.samples.robust()) b += RobustBrief(problem, result);
   for (const optim::ConstraintActivity& c : result.constraints)
     b += fmt::format("  constraint {} {} {:.4g}: {:.4g} ({})\n", c.metric, optim::ConstraintSenseName(c.sense),
                      c.limit, c.value, optim::ConstraintStateName(c.state));

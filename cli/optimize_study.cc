@@ -70,11 +70,138 @@ std::vector<std::string> AggregationNames(std::initializer_list<optim::Aggregati
   return names;
 }
 
+// ---- optimize.uncertain (robust design, optim/uncertainty.h)
+
+const ModelKeyUse kUncertainKey{/*integers=*/false, /*simulation=*/false, "a sample set varies real numbers"};
+
+std::vector<std::string> SampleAggregationNames() {
+  std::vector<std::string> names;
+  for (const optim::SampleAggregation a :
+       {optim::SampleAggregation::kWorst, optim::SampleAggregation::kMean, optim::SampleAggregation::kQuantile})
+    names.push_back(optim::SampleAggregationName(a));
+  return names;
+}
+
+optim::SampleAggregation SampleAggregationOf(const YamlNode& node) {
+  return *optim::SampleAggregationFromName(OneOf(node, SampleAggregationNames()));
+}
+
+// One uncertain key: {key, lower, upper} uniform, or {key, mean, std} normal with an optional lower/upper
+// truncation. A key the design varies or a scenario sets is refused: its sampled value would overwrite theirs.
+OptimizeUncertainDef ParseUncertainParameter(const YamlNode& p, const std::string& path, const OptimizeDefinition& d,
+                                             std::map<std::string, Location>* where) {
+  CheckKeys(p, {"key", "lower", "upper", "mean", "std"}, {"key"});
+  (*where)[path] = p.where;
+  const YamlNode& key = p.Get("key");
+  const KeySpec& spec = NumericModelKey(key, kUncertainKey);
+  (*where)[path + ".key"] = key.where;
+  OptimizeUncertainDef u;
+  u.key = spec.key;
+  for (std::size_t j = 0; j < d.variables.size(); ++j)
+    if (d.variables[j].key == spec.key)
+      key.Fail(fmt::format("'{}' is design_variables[{}]: a key is designed or uncertain, not both (the samples "
+                           "would overwrite the design)",
+                           spec.key, j));
+  for (const OptimizeScenarioDef& s : d.scenarios)
+    for (const auto& [set_key, value] : s.set)
+      if (set_key == spec.key)
+        key.Fail(fmt::format("scenario '{}' sets '{}' to {}: the samples would overwrite it; leave it to the "
+                             "uncertainty or to the scenario",
+                             s.name, spec.key, WithSiUnit(spec, value)));
+  const YamlNode* lower = p.Find("lower");
+  const YamlNode* upper = p.Find("upper");
+  const YamlNode* mean = p.Find("mean");
+  const YamlNode* std_dev = p.Find("std");
+  u.normal = mean || std_dev;
+  if (u.normal && !(mean && std_dev))
+    p.Fail("a normal spread needs both 'mean' and 'std' (a uniform range: 'lower' and 'upper' alone)");
+  if (!u.normal && !(lower && upper))
+    p.Fail("needs 'lower' and 'upper' (uniform between them), or 'mean' and 'std' (normal, optionally truncated to "
+           "lower/upper)");
+  if (lower) u.lower = ModelValue(spec, *lower), (*where)[path + ".lower"] = lower->where;
+  if (upper) u.upper = ModelValue(spec, *upper), (*where)[path + ".upper"] = upper->where;
+  if (lower && upper && !(u.lower < u.upper))
+    upper->Fail(fmt::format("must be above lower ({}), got {}", WithSiUnit(spec, u.lower), WithSiUnit(spec, u.upper)));
+  if (u.normal) {
+    u.mean = ModelValue(spec, *mean);
+    (*where)[path + ".mean"] = mean->where;
+    // a spread is a difference of two values: in K, not degC
+    u.std_dev = Difference(*std_dev, spec.dimension);
+    (*where)[path + ".std"] = std_dev->where;
+    if (!(u.std_dev > 0)) std_dev->Fail(fmt::format("must be > 0, got {}", WithSiUnit(spec, u.std_dev)));
+  }
+  return u;
+}
+
+// `optimize.uncertain`: the keys, the sample set (samples, sampling, seed) and the statistics over it (aggregate:
+// one for both, or {objective, constraints}; quantile). Every sampled value is checked against its key's range,
+// so that a normal spread that reaches past it is refused here, with the sample, not at a drop.
+OptimizeUncertaintyDef ParseUncertainSection(const YamlNode& u, const OptimizeDefinition& d,
+                                             std::map<std::string, Location>* where) {
+  CheckKeys(u, {"parameters", "samples", "sampling", "seed", "aggregate", "quantile"}, {"parameters"});
+  (*where)["uncertain"] = u.where;
+  OptimizeUncertaintyDef def;
+  const YamlNode& parameters = u.Get("parameters");
+  if (!parameters.IsSequence() || parameters.size() == 0)
+    parameters.Fail(fmt::format("expected a list of {{key, lower, upper}} (uniform) or {{key, mean, std}} (normal); "
+                                "got {}",
+                                Describe(parameters)));
+  (*where)["uncertain.parameters"] = parameters.where;
+  for (std::size_t i = 0; i < parameters.size(); ++i) {
+    const std::string path = fmt::format("uncertain.parameters[{}]", i);
+    OptimizeUncertainDef p = ParseUncertainParameter(parameters[i], path, d, where);
+    for (std::size_t j = 0; j < def.parameters.size(); ++j)
+      if (def.parameters[j].key == p.key)
+        parameters[i].Get("key").Fail(fmt::format("'{}' is uncertain.parameters[{}] already", p.key, j));
+    def.parameters.push_back(std::move(p));
+  }
+  if (const YamlNode* n = u.Find("samples")) def.samples = static_cast<int>(Integer(*n, 1, 1000));
+  if (const YamlNode* n = u.Find("sampling")) {
+    def.sampling = *optim::SamplingFromName(OneOf(*n, {optim::SamplingName(optim::Sampling::kLatinHypercube),
+                                                       optim::SamplingName(optim::Sampling::kSobol)}));
+    (*where)["uncertain.sampling"] = n->where;
+  }
+  if (const YamlNode* n = u.Find("seed")) def.seed = static_cast<std::uint64_t>(Integer(*n, 0));
+  if (const YamlNode* a = u.Find("aggregate")) {
+    if (a->IsMap()) {
+      CheckKeys(*a, {"objective", "constraints"});
+      if (const YamlNode* o = a->Find("objective")) def.objective.aggregation = SampleAggregationOf(*o);
+      if (const YamlNode* c = a->Find("constraints")) def.constraints.aggregation = SampleAggregationOf(*c);
+    } else {
+      def.objective.aggregation = def.constraints.aggregation = SampleAggregationOf(*a);
+    }
+  }
+  if (const YamlNode* q = u.Find("quantile")) {
+    const bool used = def.objective.aggregation == optim::SampleAggregation::kQuantile ||
+                      def.constraints.aggregation == optim::SampleAggregation::kQuantile;
+    if (!used) q->Fail("is read only with aggregate: quantile (for the objective or the constraints)");
+    def.objective.quantile = def.constraints.quantile =
+        Quantity(*q, Dimension::kDimensionless, Range{0.0, false, 1.0, false, {}});
+    (*where)["uncertain.quantile"] = q->where;
+  }
+  const optim::Uncertainty uncertainty = UncertaintyOf(def);
+  if (const auto issue = optim::FindProblem(uncertainty))
+    Fail(Locate(*where, issue->key, u.where), "optimize." + issue->key, issue->message);
+  const std::vector<std::vector<double>> values = optim::SampleValues(uncertainty);
+  for (std::size_t j = 0; j < def.parameters.size(); ++j) {
+    const KeySpec& spec = *FindKey(def.parameters[j].key);
+    for (std::size_t k = 0; k < values.size(); ++k)
+      if (!spec.range.Contains(values[k][j]))
+        Fail(Locate(*where, fmt::format("uncertain.parameters[{}]", j), u.where),
+             fmt::format("optimize.uncertain.parameters[{}]", j),
+             fmt::format("sample {} of {} draws {} = {}, which the key does not allow ({}); truncate the spread "
+                         "with lower:/upper: inside that range",
+                         k + 1, values.size(), spec.key, WithSiUnit(spec, values[k][j]),
+                         spec.range.Describe(spec.SiUnit())));
+  }
+  return def;
+}
+
 }  // namespace
 
 const std::vector<std::string>& OptimizeSectionKeys() {
   static const std::vector<std::string> keys = {"scenarios", "design_variables", "objective", "constraints",
-                                                "optimizer"};
+                                                "optimizer", "uncertain"};
   return keys;
 }
 
@@ -258,6 +385,9 @@ OptimizeDefinition ParseOptimizeSection(const YamlNode& section, const StudyPara
     number("initial_step", &d.initial_step, Dimension::kDimensionless);
     number("feasibility_tolerance", &d.feasibility_tolerance, Dimension::kDimensionless);
   }
+  // robust design
+  if (const YamlNode* uncertain = section.Find("uncertain")) d.uncertain = ParseUncertainSection(*uncertain, d, &where);
+
   std::string why;
   if (!OptimizerOptionsOf(d, 0).IsValid(&why))
     Fail(Locate(where, "optimizer", section_at), "optimize.optimizer", why);

@@ -14,7 +14,8 @@ add_library(tdb_optim STATIC
   optimize_design.cc
   optimizer.cc
   optimizer_options.cc
-  sensitivity.cc)
+  sensitivity.cc
+  uncertainty.cc)
 add_library(tdb::optim ALIAS tdb_optim)
 target_link_libraries(tdb_optim PUBLIC tdb::core PRIVATE NLopt::nlopt_cxx PkgConfig::IPOPT)
 tdb_warnings(tdb_optim)

@@ -130,6 +130,41 @@ double Aggregate(Aggregation aggregation, const std::vector<double>& values) {
   return kNaN;
 }
 
+const char* SampleAggregationName(SampleAggregation aggregation) {
+  switch (aggregation) {
+    case SampleAggregation::kWorst: return "worst";
+    case SampleAggregation::kMean: return "mean";
+    case SampleAggregation::kQuantile: return "quantile";
+  }
+  return "worst";
+}
+
+std::optional<SampleAggregation> SampleAggregationFromName(const std::string& name) {
+  for (SampleAggregation a : {SampleAggregation::kWorst, SampleAggregation::kMean, SampleAggregation::kQuantile})
+    if (name == SampleAggregationName(a)) return a;
+  return std::nullopt;
+}
+
+double Quantile(std::vector<double> values, double q) {
+  if (values.empty() || !(q >= 0 && q <= 1)) return kNaN;
+  std::sort(values.begin(), values.end());
+  const double h = static_cast<double>(values.size() - 1) * q;
+  const std::size_t below = static_cast<std::size_t>(std::floor(h));
+  if (below + 1 >= values.size()) return values.back();
+  return values[below] + (h - static_cast<double>(below)) * (values[below + 1] - values[below]);
+}
+
+double SampleAggregate(const SampleStatistic& statistic, bool larger_is_worse, const std::vector<double>& values) {
+  for (double v : values)
+    if (std::isnan(v)) return kNaN;
+  switch (statistic.aggregation) {
+    case SampleAggregation::kWorst: return Aggregate(larger_is_worse ? Aggregation::kMax : Aggregation::kMin, values);
+    case SampleAggregation::kMean: return Aggregate(Aggregation::kMean, values);
+    case SampleAggregation::kQuantile: return Quantile(values, statistic.Level(larger_is_worse));
+  }
+  return kNaN;
+}
+
 const char* ConstraintSenseName(ConstraintSense sense) { return sense == ConstraintSense::kAtMost ? "<=" : ">="; }
 
 Aggregation MetricConstraint::EffectiveAggregation() const {
@@ -196,6 +231,20 @@ std::optional<ParameterProblem> FindProblem(const DesignProblem& problem) {
     if (!scenario_names.insert(name).second)
       return ParameterProblem{at("scenarios", i, "name"), "'" + name + "' is a scenario name twice"};
   }
+  // a robust problem: the S nominal scenarios and S x K sample cases, a quantile level in [0, 1]
+  const SampleLayout& layout = problem.samples;
+  if (layout.robust()) {
+    if (problem.scenarios.size() != layout.scenarios * (1 + layout.samples))
+      return ParameterProblem{"scenarios", "have " + std::to_string(problem.scenarios.size()) + " scenarios for " +
+                                               std::to_string(layout.scenarios) + " scenarios x (1 + " +
+                                               std::to_string(layout.samples) + " samples)"};
+    if (layout.values.size() != layout.samples)
+      return ParameterProblem{"uncertain.samples", "have " + std::to_string(layout.values.size()) +
+                                                       " sample values for " + std::to_string(layout.samples) + " samples"};
+    for (const SampleStatistic* s : {&layout.objective, &layout.constraints})
+      if (!(s->quantile >= 0 && s->quantile <= 1))
+        return ParameterProblem{"uncertain.quantile", Number(s->quantile) + " must be in [0, 1]"};
+  }
   // objective
   if (problem.objective.terms.empty()) return ParameterProblem{"objective", "at least one objective term is needed"};
   for (std::size_t i = 0; i < problem.objective.terms.size(); ++i) {
@@ -259,20 +308,81 @@ std::vector<ScenarioOutcome> DesignEvaluator::SimulateDesign(const std::vector<d
   return outcomes;
 }
 
+namespace {
+
+// The outcomes scored together: every scenario of a nominal problem, or per sample k the study's scenarios at k.
+std::vector<std::vector<const ScenarioOutcome*>> ScoredGroups(const SampleLayout& layout,
+                                                              const std::vector<ScenarioOutcome>& outcomes) {
+  std::vector<std::vector<const ScenarioOutcome*>> groups;
+  if (!layout.robust()) {
+    groups.emplace_back();
+    for (const ScenarioOutcome& outcome : outcomes) groups.back().push_back(&outcome);
+    return groups;
+  }
+  for (std::size_t k = 0; k < layout.samples; ++k) {
+    groups.emplace_back();
+    for (std::size_t s = 0; s < layout.scenarios; ++s)
+      if (layout.CaseOf(s, k) < outcomes.size()) groups.back().push_back(&outcomes[layout.CaseOf(s, k)]);
+  }
+  return groups;
+}
+
+}  // namespace
+
+DesignEvaluator::Aggregates DesignEvaluator::AggregateScenarios(const std::vector<const ScenarioOutcome*>& outcomes,
+                                                                std::string* failure) const {
+  // the aggregate of one metric over the scenarios, or NaN with the reason in `failure` (the first one kept)
+  auto aggregate = [&](const std::string& metric, Aggregation aggregation) {
+    if (!failure->empty()) return kNaN;
+    std::vector<double> values;
+    for (const ScenarioOutcome* outcome : outcomes) {
+      const std::optional<double> v = FindMetric(outcome->metrics, metric);
+      if (!v || !std::isfinite(*v)) {
+        *failure = "metric '" + metric + "' is " + (v ? Number(*v) : std::string("missing")) + " in scenario '" +
+                   outcome->scenario + "'";
+        return kNaN;
+      }
+      values.push_back(*v);
+    }
+    return Aggregate(aggregation, values);
+  };
+  Aggregates result;
+  result.objective = 0;
+  for (std::size_t i = 0; i < problem_.objective.terms.size(); ++i) {
+    const ObjectiveTerm& term = problem_.objective.terms[i];
+    const double a = aggregate(term.metric, problem_.objective.aggregation);
+    result.terms.push_back(a);
+    result.objective += term.weight * a / std::fabs(references_[i]);
+  }
+  for (const MetricConstraint& c : problem_.constraints)
+    result.constraints.push_back(aggregate(c.metric, c.EffectiveAggregation()));
+  return result;
+}
+
 std::optional<ParameterProblem> DesignEvaluator::SetReferences(const std::vector<ScenarioOutcome>& baseline) {
+  const SampleLayout& layout = problem_.samples;
+  const auto groups = ScoredGroups(layout, baseline);
   for (std::size_t i = 0; i < problem_.objective.terms.size(); ++i) {
     const ObjectiveTerm& term = problem_.objective.terms[i];
     if (term.reference) {
       references_[i] = *term.reference;
       continue;
     }
+    // the term's aggregate over the scenarios, and for a robust problem its statistic over the samples
     std::vector<double> values;
-    for (const ScenarioOutcome& outcome : baseline) values.push_back(FindMetric(outcome.metrics, term.metric).value_or(kNaN));
-    const double reference = Aggregate(problem_.objective.aggregation, values);
+    for (const auto& group : groups) {
+      std::string ignored;
+      values.push_back(AggregateScenarios(group, &ignored).terms[i]);
+    }
+    const double reference = layout.robust() ? SampleAggregate(layout.objective, term.weight > 0, values)
+                                             : (values.empty() ? kNaN : values.front());
+    const std::string over = std::string(AggregationName(problem_.objective.aggregation)) +
+                             (layout.robust() ? std::string(" (") + SampleAggregationName(layout.objective.aggregation) +
+                                                    " over the samples)"
+                                              : std::string());
     if (!std::isfinite(reference) || reference == 0)
       return ParameterProblem{"objective.terms[" + std::to_string(i) + "]",
-                              std::string("the baseline's ") + AggregationName(problem_.objective.aggregation) + " of '" +
-                                  term.metric + "' is " + Number(reference) +
+                              "the baseline's " + over + " of '" + term.metric + "' is " + Number(reference) +
                                   ", which cannot normalize the term; give it a reference (a typical size of '" +
                                   term.metric + "', in its unit)"};
     references_[i] = reference;
@@ -286,23 +396,8 @@ PointEvaluation DesignEvaluator::Score(std::vector<ScenarioOutcome> outcomes) co
   details->scenarios = std::move(outcomes);
   const std::vector<ScenarioOutcome>& scenarios = details->scenarios;
   std::string failure;
-  // the aggregate of one metric over the scenarios, or NaN with the reason in `failure`
-  auto aggregate = [&](const std::string& metric, Aggregation aggregation) {
-    std::vector<double> values;
-    for (const ScenarioOutcome& outcome : scenarios) {
-      const std::optional<double> v = FindMetric(outcome.metrics, metric);
-      if (!v || !std::isfinite(*v)) {
-        if (failure.empty())
-          failure = "metric '" + metric + "' is " + (v ? Number(*v) : std::string("missing")) + " in scenario '" +
-                    outcome.scenario + "'";
-        return kNaN;
-      }
-      values.push_back(*v);
-    }
-    return Aggregate(aggregation, values);
-  };
 
-  // a failed scenario fails the point
+  // a failed scenario fails the point (for a robust problem also a nominal case: its drop is the report's)
   for (const ScenarioOutcome& outcome : scenarios)
     if (!outcome.ok() && failure.empty())
       failure = "scenario '" + outcome.scenario + "': " + SimulationStatusName(outcome.status) +
@@ -311,21 +406,39 @@ PointEvaluation DesignEvaluator::Score(std::vector<ScenarioOutcome> outcomes) co
     failure = "have " + std::to_string(scenarios.size()) + " scenario outcomes for " +
               std::to_string(problem_.scenarios.size()) + " scenarios";
 
-  // objective: sum of the normalized terms
-  double objective = 0;
-  for (std::size_t i = 0; i < problem_.objective.terms.size(); ++i) {
-    const ObjectiveTerm& term = problem_.objective.terms[i];
-    const double a = failure.empty() ? aggregate(term.metric, problem_.objective.aggregation) : kNaN;
-    details->objective_terms.push_back(a);
-    objective += term.weight * a / std::fabs(references_[i]);
+  // the objective J = sum_i w_i A[m_i] / |r_i| and the constraint aggregates over the scenarios; for a robust
+  // problem of each sample k, then their statistics over the samples: J of the J_k (larger is worse), each
+  // constraint of its A_k (larger is worse for <=, smaller for >=), each term of its A_k (for the record)
+  const SampleLayout& layout = problem_.samples;
+  std::vector<Aggregates> per_group;
+  for (const auto& group : ScoredGroups(layout, scenarios)) per_group.push_back(AggregateScenarios(group, &failure));
+  Aggregates scored;
+  if (!layout.robust()) {
+    scored = per_group.front();
+  } else {
+    auto over_samples = [&](const SampleStatistic& statistic, bool larger_is_worse, auto pick) {
+      std::vector<double> values;
+      for (const Aggregates& a : per_group) values.push_back(pick(a));
+      return failure.empty() ? SampleAggregate(statistic, larger_is_worse, values) : kNaN;
+    };
+    for (std::size_t i = 0; i < problem_.objective.terms.size(); ++i)
+      scored.terms.push_back(over_samples(layout.objective, problem_.objective.terms[i].weight > 0,
+                                          [i](const Aggregates& a) { return a.terms[i]; }));
+    scored.objective = over_samples(layout.objective, true, [](const Aggregates& a) { return a.objective; });
+    for (std::size_t i = 0; i < problem_.constraints.size(); ++i)
+      scored.constraints.push_back(over_samples(layout.constraints,
+                                                problem_.constraints[i].sense == ConstraintSense::kAtMost,
+                                                [i](const Aggregates& a) { return a.constraints[i]; }));
   }
+  details->objective_terms = scored.terms;
+  details->constraint_values = scored.constraints;
   // constraints: g = (A - limit) / scale for <=, (limit - A) / scale for >=
-  for (const MetricConstraint& c : problem_.constraints) {
-    const double a = failure.empty() ? aggregate(c.metric, c.EffectiveAggregation()) : kNaN;
-    details->constraint_values.push_back(a);
-    const double g = (c.sense == ConstraintSense::kAtMost ? a - c.limit : c.limit - a) / c.EffectiveScale();
-    value.constraints.push_back(g);
+  for (std::size_t i = 0; i < problem_.constraints.size(); ++i) {
+    const MetricConstraint& c = problem_.constraints[i];
+    const double a = failure.empty() ? scored.constraints[i] : kNaN;
+    value.constraints.push_back((c.sense == ConstraintSense::kAtMost ? a - c.limit : c.limit - a) / c.EffectiveScale());
   }
+  const double objective = failure.empty() ? scored.objective : kNaN;
   if (failure.empty() && !std::isfinite(objective)) failure = "objective is not finite (a reference is not set)";
   value.ok = failure.empty();
   value.message = failure;

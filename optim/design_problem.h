@@ -110,6 +110,46 @@ struct MetricConstraint {
 // metric, so g = +1 (violated) or -1 (satisfied, inactive). Only for derivative-free algorithms.
 MetricConstraint RequireWhirlState(WhirlState state);
 
+// ---- over a sample set of uncertain parameters (robust design, optim/uncertainty.h) ----
+
+enum class SampleAggregation {
+  kWorst,     // the worst sample: max of what is minimized or bounded above, min of what is bounded below
+  kMean,      // the mean over the samples
+  kQuantile,  // the quantile at `SampleStatistic::quantile` of what is bad when large (1 - it when bad when small)
+};
+const char* SampleAggregationName(SampleAggregation aggregation);  // "worst", "mean", "quantile"
+std::optional<SampleAggregation> SampleAggregationFromName(const std::string& name);
+
+struct SampleStatistic {
+  SampleAggregation aggregation = SampleAggregation::kWorst;
+  double quantile = 0.9;  // [-] in [0, 1]; kQuantile only
+  // the level of the quantile taken of a quantity that is bad when large (or, false, when small)
+  double Level(bool larger_is_worse) const { return larger_is_worse ? quantile : 1 - quantile; }
+};
+
+// The q-quantile of `values` (q in [0, 1]) by linear interpolation between the order statistics: with the sorted
+// x_0 <= ... <= x_(n-1) and h = (n - 1) q, x_floor(h) + (h - floor h)(x_floor(h)+1 - x_floor(h)) (Hyndman and Fan,
+// Am. Stat. 50, 1996, definition 7; the default of R and NumPy): q = 0 the min, 1 the max, 0.5 the median. NaN for
+// no values.
+double Quantile(std::vector<double> values, double q);
+// The statistic of `values` over the samples, for a quantity that is bad when large (or, false, when small).
+double SampleAggregate(const SampleStatistic& statistic, bool larger_is_worse, const std::vector<double>& values);
+
+// How the scenarios of a robust problem are laid out (RobustProblem in optim/uncertainty.h): scenarios[0, S) the
+// study's scenarios at the nominal values (recorded, not scored), then scenario s at sample k at S + s K + k.
+// A nominal problem has samples = 0.
+struct SampleLayout {
+  std::size_t scenarios = 0;  // S: the study's scenarios
+  std::size_t samples = 0;    // K: the sample set's size; 0: no uncertainty
+  SampleStatistic objective;    // J = statistic over k of J_k, J_k the objective over the scenarios at sample k
+  SampleStatistic constraints;  // A = statistic over k of A_k, A_k a constraint's aggregate at sample k
+  std::vector<std::string> parameters;     // the uncertain keys
+  std::vector<std::string> distributions;  // per key, e.g. "uniform [0.1, 0.3]", for reports
+  std::vector<std::vector<double>> values;  // [sample][parameter] [SI]
+  bool robust() const { return samples > 0; }
+  std::size_t CaseOf(std::size_t scenario, std::size_t sample) const { return scenarios + scenario * samples + sample; }
+};
+
 // ---- the problem ----
 
 struct DesignProblem {
@@ -119,6 +159,7 @@ struct DesignProblem {
   std::vector<Scenario> scenarios;         // >= 1
   Objective objective;
   std::vector<MetricConstraint> constraints;
+  SampleLayout samples;  // robust design: how `scenarios` expand over a sample set (none by default)
 
   // The model of design x (SI) in a scenario (index), or the design alone (scenario < 0).
   ModelParameters ModelAt(const std::vector<double>& x_si, int scenario = -1) const;
@@ -177,6 +218,16 @@ class DesignEvaluator : public Evaluator {
   // finite.
   std::optional<ParameterProblem> SetReferences(const std::vector<ScenarioOutcome>& baseline);
   const std::vector<double>& references() const { return references_; }
+
+  // The objective term values (A[m_i] per term), the objective and the constraint aggregates over the study's
+  // scenarios in `outcomes` (one per scenario, in order; for a robust problem those of one sample), with the
+  // current references; NaN and the reason in `failure` where a metric is missing or not finite.
+  struct Aggregates {
+    std::vector<double> terms;
+    double objective = kNaN;
+    std::vector<double> constraints;
+  };
+  Aggregates AggregateScenarios(const std::vector<const ScenarioOutcome*>& outcomes, std::string* failure) const;
 
  private:
   ScenarioOutcome SimulateScenario(const std::vector<double>& x_si, std::size_t scenario) const;

@@ -1,10 +1,13 @@
 #include "optim/optimize_design.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <map>
 #include <sstream>
+
+#include "optim/uncertainty.h"
 
 namespace tdb::optim {
 namespace {
@@ -77,6 +80,25 @@ std::string Number(double value, int precision = 6) {
   return out.str();
 }
 
+// The seeds' outcomes of the scenarios of `nominal` (matched by name): a robust run's records replayed into its
+// nominal problem.
+std::vector<DesignSeed> NominalSeeds(const DesignProblem& nominal, const std::vector<DesignSeed>& seeds) {
+  std::vector<DesignSeed> kept;
+  for (const DesignSeed& seed : seeds) {
+    DesignSeed s;
+    s.x_si = seed.x_si;
+    for (const Scenario& scenario : nominal.scenarios)
+      for (const ScenarioOutcome& outcome : seed.scenarios)
+        if (outcome.scenario == scenario.name) s.scenarios.push_back(outcome);
+    if (s.scenarios.size() == nominal.scenarios.size()) kept.push_back(std::move(s));
+  }
+  return kept;
+}
+
+DesignResult RunDesign(const DesignProblem& problem, const OptimizerOptions& options,
+                       const std::vector<DesignSeed>& seeds, const DesignObserver& observer,
+                       const DesignPoint* compare);
+
 }  // namespace
 
 const char* ConstraintStateName(ConstraintState state) {
@@ -90,6 +112,36 @@ const char* ConstraintStateName(ConstraintState state) {
 
 DesignResult OptimizeDesign(const DesignProblem& problem, const OptimizerOptions& options,
                             const std::vector<DesignSeed>& seeds, const DesignObserver& observer) {
+  if (!problem.samples.robust() || FindProblem(problem)) return RunDesign(problem, options, seeds, observer, nullptr);
+  // robust: the nominal problem first (cheap: S drops a design against S (1 + K)), then the robust one, which
+  // judges the nominal optimum over the samples after its own designs
+  const auto start = std::chrono::steady_clock::now();
+  const DesignProblem nominal = NominalProblem(problem);
+  const DesignResult nominal_result = RunDesign(nominal, options, NominalSeeds(nominal, seeds), {}, nullptr);
+  // its best design even when the nominal problem ended infeasible or on its budget: what it would pick
+  const bool have_nominal = nominal_result.optimum.ok && !nominal_result.optimum.x_scaled.empty();
+  DesignResult result = RunDesign(problem, options, seeds, observer, have_nominal ? &nominal_result.optimum : nullptr);
+  RobustComparison& r = result.robust;
+  r.nominal_status = nominal_result.status;
+  r.nominal_algorithm = nominal_result.algorithm;
+  r.nominal_evaluations = nominal_result.evaluations;
+  r.nominal_simulated = nominal_result.simulated;
+  r.nominal_wall_time_s = nominal_result.wall_time_s;
+  r.nominal_objective = nominal_result.optimum.objective;
+  if (!have_nominal) r.message = "the nominal optimization evaluated no usable design: " + nominal_result.message;
+  else if (!nominal_result.ok() || !nominal_result.optimum.feasible)
+    r.message = "the nominal optimization ended " + std::string(OptimizationStatusName(nominal_result.status)) +
+                (nominal_result.optimum.feasible ? "" : " (its best design infeasible)") + ": " + nominal_result.message;
+  else if (!r.computed && r.message.empty()) r.message = "the robust run ended before the nominal optimum was judged";
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+namespace {
+
+DesignResult RunDesign(const DesignProblem& problem, const OptimizerOptions& options,
+                       const std::vector<DesignSeed>& seeds, const DesignObserver& observer,
+                       const DesignPoint* compare) {
   const auto start = std::chrono::steady_clock::now();
   DesignResult result;
   for (const DesignVariable& v : problem.variables) result.variable_names.push_back(v.name);
@@ -225,11 +277,27 @@ DesignResult OptimizeDesign(const DesignProblem& problem, const OptimizerOptions
     result.sensitivity = SensitivityAtOptimum(cache, space, run.best.x, active, step,
                                               converged ? run.multipliers : std::nullopt);
   }
-  if (result.baseline.ok && result.optimum.ok)
-    result.whirl = ReviewWhirl(problem, result.baseline.x_si, result.baseline.scenarios, result.optimum.x_si,
-                               result.optimum.scenarios);
+  if (result.baseline.ok && result.optimum.ok) {
+    // of the study's scenarios: a robust problem's nominal cases come first
+    const DesignProblem reviewed = NominalProblem(problem);
+    const auto first = [&](const std::vector<ScenarioOutcome>& all) {
+      return std::vector<ScenarioOutcome>(all.begin(), all.begin() + std::min(all.size(), reviewed.scenarios.size()));
+    };
+    result.whirl = ReviewWhirl(reviewed, result.baseline.x_si, first(result.baseline.scenarios), result.optimum.x_si,
+                               first(result.optimum.scenarios));
+  }
+  // robust design: the nominal optimum over the samples, through this run's cache (x_scaled of the same
+  // variables: the cache key is exactly the nominal run's design)
+  if (compare) {
+    const int before = cache.evaluated();
+    result.robust.nominal_optimum = PointOf(cache.Evaluate(compare->x_scaled));
+    result.robust.nominal_optimum_simulated = cache.evaluated() - before;
+    result.robust.computed = true;
+  }
   return finish();
 }
+
+}  // namespace
 
 std::string DesignResult::BriefReport() const {
   std::ostringstream out;
@@ -271,6 +339,13 @@ std::string DesignResult::BriefReport() const {
     }
   }
   if (!whirl.summary.empty()) out << "  whirl: " << whirl.summary << "\n";
+  if (robust.computed)
+    out << "  robust design: the nominal optimum (without the uncertainty, " << robust.nominal_evaluations
+        << " designs) scores " << Number(robust.nominal_optimum.objective) << " over the samples"
+        << (robust.nominal_optimum.feasible ? "" : " INFEASIBLE") << ", the robust optimum " << Number(optimum.objective)
+        << "\n";
+  else if (!robust.message.empty())
+    out << "  robust design: " << robust.message << "\n";
   if (!constraints.empty()) {
     out << "  constraints at the optimum:\n";
     for (const ConstraintActivity& c : constraints)

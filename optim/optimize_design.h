@@ -76,6 +76,25 @@ struct ConstraintActivity {
                                                        // <= active_constraint_tolerance; else inactive
 };
 
+// Robust design (a problem with samples, optim/uncertainty.h): the nominal optimum — the optimum of the same
+// problem without the uncertainty (NominalProblem: the study's scenarios at the model's values), found in the same
+// run with the same optimizer from the same baseline — and that design evaluated over the sample set through the
+// robust run's cache, so that it stands beside the robust optimum on the same samples.
+struct RobustComparison {
+  bool computed = false;  // the nominal run ended with an optimum and it was evaluated over the samples
+  std::string message;    // why not
+  OptimizationStatus nominal_status = OptimizationStatus::kFailed;
+  std::string nominal_algorithm;
+  int nominal_evaluations = 0;  // designs of the nominal run (the baseline included)
+  int nominal_simulated = 0;    // of which simulated (the rest replayed from the robust run's nominal cases)
+  double nominal_wall_time_s = 0;  // [s]
+  double nominal_objective = kNaN;  // [-] the nominal problem's J at its optimum
+  // the nominal optimum judged on the robust problem (every case); after the optimizer's and the sensitivity's
+  // designs, the last of evaluations.csv when it is new
+  DesignPoint nominal_optimum;
+  int nominal_optimum_simulated = 0;  // 1 when that design was new to the robust run
+};
+
 struct DesignResult {
   OptimizationStatus status = OptimizationStatus::kFailed;
   std::string message;             // one line: what happened
@@ -100,6 +119,7 @@ struct DesignResult {
   // after the optimizer's, through the same cache and observer (evaluations.csv lists them last), and are not
   // counted in `evaluations`/`simulated` below: `sensitivity.points`/`.evaluated` count them.
   OptimumSensitivity sensitivity;
+  RobustComparison robust;  // robust design only (computed false otherwise)
   WhirlReview whirl;  // per scenario: the limit-speed estimate and the whirl state, baseline against optimum
   int evaluations = 0;       // distinct designs the run asked for, the baseline included
   int simulated = 0;         // of which simulated in this run (the rest replayed from seeds)
@@ -117,7 +137,9 @@ struct DesignResult {
 // baseline in scaled coordinates, report the best design evaluated. The observer gets every distinct design
 // once, the baseline first (index 0), never concurrently; an exception from it stops the optimizer and is
 // rethrown here. After the optimizer: the sensitivity at the optimum (at most one extra design per variable)
-// and the whirl review. Nothing else throws.
+// and the whirl review (of the study's scenarios; for a robust problem its nominal cases). A robust problem first
+// runs its nominal problem (RobustComparison; seeded with the nominal cases of `seeds`, observed by nobody),
+// then itself, and evaluates the nominal optimum over the samples last. Nothing else throws.
 DesignResult OptimizeDesign(const DesignProblem& problem, const OptimizerOptions& options,
                             const std::vector<DesignSeed>& seeds = {}, const DesignObserver& observer = {});
 

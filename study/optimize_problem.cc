@@ -1,5 +1,8 @@
 #include "study/optimize_problem.h"
 
+#include <algorithm>
+#include <stdexcept>
+
 namespace tdb::study {
 namespace {
 
@@ -9,7 +12,39 @@ void SetKey(ModelParameters& model, const KeySpec& spec, double value) {
   model = parameters.model;
 }
 
+// Robust design: the problem expanded over the sample set of `optimize.uncertain` (as it is without one).
+optim::DesignProblem WithUncertainty(optim::DesignProblem problem, const OptimizeUncertaintyDef& d) {
+  if (d.parameters.empty()) return problem;
+  const optim::Uncertainty uncertainty = UncertaintyOf(d);
+  if (const auto issue = optim::FindProblem(uncertainty))  // the reader has refused it, located, before
+    throw std::invalid_argument("optimize." + issue->key + ": " + issue->message);
+  return optim::RobustProblem(problem, uncertainty);
+}
+
 }  // namespace
+
+optim::Uncertainty UncertaintyOf(const OptimizeUncertaintyDef& d) {
+  optim::Uncertainty uncertainty;
+  for (const OptimizeUncertainDef& p : d.parameters) {
+    optim::UncertainParameter parameter;
+    parameter.name = p.key;
+    // an unknown key leaves `set` empty, which optim::FindProblem reports at the parameter
+    if (const KeySpec* spec = FindKey(p.key))
+      parameter.set = [spec](ModelParameters& model, double value) { SetKey(model, *spec, value); };
+    parameter.distribution = p.normal ? optim::Distribution::kNormal : optim::Distribution::kUniform;
+    parameter.lower = p.lower;
+    parameter.upper = p.upper;
+    parameter.mean = p.mean;
+    parameter.std_dev = p.std_dev;
+    uncertainty.parameters.push_back(std::move(parameter));
+  }
+  uncertainty.sampling = d.sampling;
+  uncertainty.samples = static_cast<std::size_t>(std::max(d.samples, 0));
+  uncertainty.seed = d.seed;
+  uncertainty.objective = d.objective;
+  uncertainty.constraints = d.constraints;
+  return uncertainty;
+}
 
 optim::DesignProblem BuildDesignProblem(const OptimizeDefinition& d, const StudyParameters& base) {
   optim::DesignProblem problem;
@@ -47,7 +82,7 @@ optim::DesignProblem BuildDesignProblem(const OptimizeDefinition& d, const Study
     if (c.aggregate) constraint.aggregation = *c.aggregate;
     problem.constraints.push_back(constraint);
   }
-  return problem;
+  return WithUncertainty(std::move(problem), d.uncertain);
 }
 
 optim::OptimizerOptions OptimizerOptionsOf(const OptimizeDefinition& d, int max_threads) {

@@ -12,6 +12,11 @@ namespace tdb::study {
 // The problem of an optimize section over the study's model (base model and simulation options).
 optim::DesignProblem BuildDesignProblem(const OptimizeDefinition& definition, const StudyParameters& base);
 
+// The uncertainty of `optimize.uncertain` (optim/uncertainty.h), not yet checked (optim::FindProblem). The problem
+// above is expanded over its sample set when it has parameters (optim::RobustProblem; std::invalid_argument
+// when it is not valid: read it through the CLI, which refuses it located).
+optim::Uncertainty UncertaintyOf(const OptimizeUncertaintyDef& definition);
+
 // The optimizer settings of the section; `max_threads` <= 0: every core.
 optim::OptimizerOptions OptimizerOptionsOf(const OptimizeDefinition& definition, int max_threads);
 

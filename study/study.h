@@ -5,6 +5,8 @@
 #define TDB_STUDY_STUDY_H_
 
 #include <cstddef>
+#include <cstdint>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -17,6 +19,7 @@
 #include "core/parameters.h"
 #include "optim/design_problem.h"
 #include "optim/optimizer.h"
+#include "optim/uncertainty.h"
 #include "study/model_keys.h"
 
 namespace tdb::study {
@@ -84,6 +87,27 @@ struct OptimizeConstraintDef {
   std::optional<optim::Aggregation> aggregate;
 };
 
+// One uncertain model key of a robust design (optim/uncertainty.h): uniform in [lower, upper], or normal (mean,
+// std) truncated to [lower, upper] (infinite when not given).
+struct OptimizeUncertainDef {
+  std::string key;  // a numeric model key
+  bool normal = false;
+  double lower = -std::numeric_limits<double>::infinity();  // [SI]
+  double upper = std::numeric_limits<double>::infinity();   // [SI]
+  double mean = 0;     // [SI] normal only
+  double std_dev = 0;  // [SI] normal only
+};
+
+// `optimize.uncertain`: the keys, the sample set and the statistics over it; no parameters: a nominal design.
+struct OptimizeUncertaintyDef {
+  std::vector<OptimizeUncertainDef> parameters;
+  optim::Sampling sampling = optim::Sampling::kLatinHypercube;
+  int samples = 6;
+  std::uint64_t seed = 1;
+  optim::SampleStatistic objective;    // over the samples
+  optim::SampleStatistic constraints;  // over the samples
+};
+
 struct OptimizeDefinition {
   std::vector<OptimizeScenarioDef> scenarios;
   std::vector<OptimizeVariableDef> variables;
@@ -99,6 +123,7 @@ struct OptimizeDefinition {
   double ftol_rel = 1e-4;
   double initial_step = 0;
   double feasibility_tolerance = 1e-6;
+  OptimizeUncertaintyDef uncertain;  // robust design (none by default)
   // where each part was written ("STUDY:LINE:COL"), by DesignProblem's key below "optimize." ("objective.terms[0]",
   // "scenarios[1]", ...), for problems found only when the run evaluates the baseline
   std::map<std::string, std::string> where;
