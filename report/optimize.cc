@@ -371,6 +371,165 @@ std::vector<std::string> TracePlots(const fs::path& folder, const Study& study, 
   return svgs;
 }
 
+// ---- robust design (summary.json "optimize.robust", optim/uncertainty.h)
+
+// A metric's engineering unit and the factor from SI: mm for lengths, MPa for pressures, kN for forces.
+std::pair<std::string, double> EngineeringUnit(const std::string& si_unit) {
+  if (si_unit == "m") return {"mm", 1e3};
+  if (si_unit == "Pa") return {"MPa", 1e-6};
+  if (si_unit == "N") return {"kN", 1e-3};
+  return {si_unit, 1.0};
+}
+
+// The limit of a constraint role "constraint <= 4200000000" in SI, and whether it is an upper one; NaN when none.
+double RoleLimit(const std::string& role, bool* upper) {
+  const std::size_t at = role.find_first_of("<>");
+  if (role.rfind("constraint ", 0) != 0 || at == std::string::npos || at + 3 > role.size()) return std::nan("");
+  *upper = role[at] == '<';
+  return std::strtod(role.c_str() + at + 3, nullptr);
+}
+
+// The robust design against the nominal one, over the same samples: the sample set, the designs, the objective
+// over the samples, and per objective and constraint metric and scenario its nominal value and spread (a
+// constraint's sample beyond its limit marked), then the metrics against the uncertain key's sampled value.
+std::string RobustHtml(const Study& study, const Json& robust, std::vector<std::string>* svgs) {
+  std::string html;
+  const Json designs = robust.value("designs", Json::object());
+  const Json nominal_run = robust.value("nominal_run", Json::object());
+  const Json parameters = robust.value("parameters", Json::array());
+  const Json aggregate = robust.value("aggregate", Json::object());
+  const double q = NumberOr(robust, "quantile");
+  std::string uncertain;
+  for (const Json& p : parameters)
+    uncertain += (uncertain.empty() ? "" : ", ") + Escape(Text(p, "key")) + " " + Escape(Text(p, "distribution"));
+  html += fmt::format(
+      "<p>Every design is judged on the same {} samples of {} ({}, seed {}): the objective is the <b>{}</b> over the "
+      "samples of the objective at each sample (the {} over the scenarios), each constraint the <b>{}</b> of its "
+      "value at each sample. The <b>nominal optimum</b> is the optimum of the same problem at the model's values "
+      "(the study's scenarios without the uncertainty: {} designs, {} simulated, {:.1f} s, same optimizer and "
+      "baseline), judged here on the same samples; the <b>robust optimum</b> is this run's optimum.{}</p>\n",
+      Number(robust.value("samples", Json())), uncertain,
+      Text(robust, "sampling") == "sobol" ? "Sobol' points with a digital shift" : "a Latin hypercube",
+      Number(robust.value("seed", Json())), Escape(Text(aggregate, "objective")),
+      Escape(optim::AggregationName(study.optimize.aggregate)), Escape(Text(aggregate, "constraints")),
+      Number(nominal_run.value("evaluations", Json())), Number(nominal_run.value("simulated", Json())),
+      NumberOr(nominal_run, "wall_time_s"),
+      Text(nominal_run, "message").empty() ? "" : " <b>" + Escape(Text(nominal_run, "message")) + ".</b>");
+  struct Shown { const char* key; const char* label; };
+  std::vector<Shown> shown = {{"baseline", "baseline"}, {"nominal_optimum", "nominal optimum"},
+                              {"robust_optimum", "robust optimum"}};
+  shown.erase(std::remove_if(shown.begin(), shown.end(), [&](const Shown& s) { return !designs.contains(s.key); }),
+              shown.end());
+
+  // the designs and their objective over the samples
+  std::string head = "<tr><th>design</th>";
+  for (const OptimizeVariableDef& v : study.optimize.variables)
+    head += fmt::format("<th>{} [{}]</th>", Escape(v.key), Escape(UnitOf(v.key)));
+  html += "<table>" + head +
+          "<th>objective over the samples</th><th>objective per sample: min … max</th><th>feasible over the samples</th></tr>\n";
+  for (const Shown& s : shown) {
+    const Json d = designs.value(s.key, Json::object());
+    std::string row = fmt::format("<tr><td>{}</td>", s.label);
+    for (const OptimizeVariableDef& v : study.optimize.variables)
+      row += "<td class=\"num\">" + Number(d.value("x", Json::object()).value(v.key, Json())) + "</td>";
+    std::vector<double> per_sample;
+    for (const Json& j : d.value("sample_objectives", Json::array()))
+      if (j.is_number()) per_sample.push_back(j.get<double>());
+    const auto [lo, hi] = per_sample.empty() ? std::pair<double, double>{NAN, NAN}
+                                             : std::pair<double, double>{*std::min_element(per_sample.begin(), per_sample.end()),
+                                                                         *std::max_element(per_sample.begin(), per_sample.end())};
+    const bool feasible = d.value("feasible", false);
+    row += fmt::format("<td class=\"num\"><b>{}</b></td><td class=\"num\">{} … {}</td><td class=\"{}\">{}</td></tr>\n",
+                       Number(d.value("objective", Json())), Number(lo), Number(hi), feasible ? "pass" : "fail",
+                       feasible ? "yes" : "no");
+    html += row;
+  }
+  html += "</table>\n";
+
+  // every objective and constraint metric per scenario over the samples, the objective's first
+  const Json metrics = designs.value("robust_optimum", Json::object()).value("metrics", Json::object());
+  std::vector<std::pair<std::string, Json>> first;
+  for (auto it = metrics.begin(); it != metrics.end(); ++it) first.emplace_back(it.key(), it.value());
+  std::stable_sort(first.begin(), first.end(), [](const auto& a, const auto& b) {
+    return (Text(a.second, "role") == "objective") > (Text(b.second, "role") == "objective");
+  });
+  auto unit_text = [](const std::string& unit) { return unit == "-" || unit.empty() ? std::string() : " " + unit; };
+  html += fmt::format("<table><tr><th>metric</th><th>scenario</th><th>design</th><th>unit</th><th>nominal</th>"
+                      "<th>min</th><th>median</th><th>{:g} % quantile</th><th>max</th></tr>\n", 100 * q);
+  for (const auto& [metric, entry] : first) {
+    const std::string role = Text(entry, "role");
+    const auto [unit, scale] = EngineeringUnit(Text(entry, "unit"));
+    bool upper = true;
+    const double limit = RoleLimit(role, &upper);
+    auto cell = [&, scale = scale](const Json& value) {
+      const bool beyond = value.is_number() && std::isfinite(limit) &&
+                          (upper ? value.get<double>() > limit * (1 + 1e-9) : value.get<double>() < limit * (1 - 1e-9));
+      return fmt::format("<td class=\"num{}\">{}</td>", beyond ? " fail" : "", Number(value, scale));
+    };
+    for (const OptimizeScenarioDef& scenario : study.optimize.scenarios)
+      for (const Shown& s : shown) {
+        if (std::string(s.key) == "baseline") continue;
+        const Json spread = designs.value(s.key, Json::object()).value("metrics", Json::object()).value(metric, Json::object())
+                                .value("scenarios", Json::object()).value(scenario.name, Json::object());
+        html += fmt::format("<tr><td>{}<br><span class=\"meta\">{}</span></td><td>{}</td><td>{}</td><td>{}</td>", Escape(metric),
+                            Escape(std::isfinite(limit) ? fmt::format("constraint {} {}", upper ? "≤" : "≥", Number(limit, scale) + unit_text(unit)) : role),
+                            Escape(scenario.name), s.label, Escape(unit));
+        for (const char* column : {"nominal", "min", "median", "quantile", "max"}) html += cell(spread.value(column, Json()));
+        html += "</tr>\n";
+      }
+  }
+  html += "</table>\n<p class=\"note\">A red cell is beyond its constraint's limit. The nominal column is the drop at "
+          "the model's values (not one of the samples); the objective and the constraints are taken over the samples only.</p>\n";
+
+  // the metrics against the first uncertain key's sampled value, both optima and every scenario
+  const Json values = robust.value("sample_values", Json::array());
+  const std::string key = parameters.empty() ? std::string() : Text(parameters[0], "key");
+  std::vector<double> x;
+  for (const Json& v : values) x.push_back(NumberOr(v, key));
+  if (x.empty() || key.empty()) return html;
+  std::vector<std::size_t> order(x.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return x[a] < x[b]; });
+  const char* colours[] = {"#d62728", "#1f77b4"};
+  const std::string key_unit = UnitOf(key).empty() ? "-" : UnitOf(key);
+  for (const auto& [metric, entry] : first) {
+    const auto [unit, scale] = EngineeringUnit(Text(entry, "unit"));
+    Plot plot{metric + " over the samples", key + " [" + key_unit + "]", metric + " [" + unit + "]", {}, "",
+              kPlotWidthPx, kPlotHeightPx};
+    int c = 0;
+    for (const Shown& s : shown) {
+      if (std::string(s.key) == "baseline") continue;
+      int dash = 1;
+      for (const OptimizeScenarioDef& scenario : study.optimize.scenarios) {
+        const Json samples = designs.value(s.key, Json::object()).value("metrics", Json::object()).value(metric, Json::object())
+                                 .value("scenarios", Json::object()).value(scenario.name, Json::object()).value("samples", Json::array());
+        PlotSeries series;
+        series.columns = {{}, {}};
+        for (std::size_t i : order)
+          if (i < samples.size() && samples[i].is_number()) {
+            series.columns[0].push_back(x[i]);
+            series.columns[1].push_back(samples[i].get<double>() * scale);
+          }
+        series.title = std::string(s.label) + ", " + scenario.name;
+        series.style = fmt::format("linespoints lw 1.5 dt {} pt 7 ps 0.6 lc rgb '{}'", dash++, colours[c % 2]);
+        plot.series.push_back(series);
+      }
+      ++c;
+    }
+    bool upper = true;
+    const double limit = RoleLimit(Text(entry, "role"), &upper);
+    if (std::isfinite(limit)) {
+      PlotSeries line;
+      line.columns = {{x[order.front()], x[order.back()]}, {limit * scale, limit * scale}};
+      line.style = "lines lw 2 dt 2 lc rgb '#555555'";
+      line.title = fmt::format("limit {} {}{}", upper ? "≤" : "≥", Number(limit, scale), unit_text(unit));
+      plot.series.push_back(line);
+    }
+    svgs->push_back(RenderSvg(plot));
+  }
+  return html;
+}
+
 }  // namespace
 
 KindReport OptimizeReport(const fs::path& folder, const Study& study, const Json& summary) {
@@ -384,6 +543,13 @@ KindReport OptimizeReport(const fs::path& folder, const Study& study, const Json
   if (!o.empty()) {
     const std::string holds = HoldsHtml(study, o);
     if (!holds.empty()) body += "<h2>What holds the optimum</h2>\n" + holds;
+    if (o.contains("robust")) {
+      std::vector<std::string> robust_svgs;
+      const std::string robust = RobustHtml(study, o["robust"], &robust_svgs);  // before PlotsHtml reads the plots
+      body += "<h2>Robust design: the nominal and the robust optimum over the samples</h2>\n" + robust +
+              PlotsHtml(robust_svgs);
+      report.plots += static_cast<int>(robust_svgs.size());
+    }
     body += "<h2>Verdicts</h2>\n" + ChecksHtml(OptimizeChecks(study, o));
     body += "<h2>Baseline and optimum</h2>\n<p>The initial design of the study against the optimum, in every scenario "
             "(changes relative to the baseline).</p>\n" + ScenarioTableHtml(study, o);
@@ -392,7 +558,7 @@ KindReport OptimizeReport(const fs::path& folder, const Study& study, const Json
   std::vector<std::string> svgs;
   if (evaluations_text) svgs = HistoryPlots(study, ParseCsv(*evaluations_text));
   if (!svgs.empty()) body += "<h2>Optimization history</h2>\n" + PlotsHtml(svgs);
-  report.plots = static_cast<int>(svgs.size());
+  report.plots += static_cast<int>(svgs.size());
   if (!o.empty()) {
     const std::vector<std::string> traces = TracePlots(folder, study, o, &report.missing);
     if (!traces.empty()) body += "<h2>Drops of the baseline and the optimum</h2>\n" + PlotsHtml(traces);
