@@ -9,11 +9,16 @@
 # 0.1-0.3 (dry steel on steel, worn or polished, a trace of grease): a higher friction drives the whip harder, which
 # raises both the excursion and the ball loads. The robust design judges every design on 6 friction samples (a
 # Latin hypercube over the range, seed 1) and takes the worst sample for the objective and for each constraint;
-# the same run also finds the nominal optimum (friction 0.15 only) and judges it on the same samples. Result
-# (measured, see README "Robust design"): the nominal optimum puts the support near 2.6e8 N/m, where the excursion
-# is least at friction 0.15, and overloads the raceways (above 4200 MPa) at the high-friction samples; the robust
-# optimum is a softer support, held by the raceway-pressure limit at the worst sample, and gives up a little
-# excursion at the nominal friction for it. The report's "Robust design" section shows both over the samples.
+# the same run also finds the nominal optimum (friction 0.15 only) and judges it on the same samples.
+# Result (measured, `tdb run studies/robust_design.yaml`; README "Robust design"):
+#   nominal optimum: clearance 0.15 mm, support 2.6e8 N/m and 5e4 N*s/m, where the excursion is least at friction
+#     0.15; over the samples its raceway pressure reaches 4352 MPa (friction 0.28): above the limit
+#   robust optimum: clearance 0.15 mm, support 1.79e8 N/m and 5e4 N*s/m: softer, held by the raceway-pressure
+#     limit at the worst sample (4192 MPa); it costs excursion, 0.564 against 0.515 mm at the nominal friction and
+#     0.673 against 0.649 mm at the worst sample
+#   both exceed the 0.6 mm air gap above a friction of about 0.22: in this box no design keeps the rotor off the
+#     magnetic bearings at friction 0.3, which the nominal optimization alone does not show
+# The report's "Robust design" section shows both designs over the samples, with the metrics against friction.
 #
 # Design variables, and why not the friction: the friction is what is uncertain, so it cannot be designed (the
 # default study's friction variable, which the optimizer drove to its 0.05 bound, assumes a coating whose
@@ -23,16 +28,19 @@
 # Objective: the larger of the two drops' peak excursion (peak_excursion_m), worst over the samples; reference: the
 #   baseline's (the paper's design), so that J = 1 is the paper design's worst case.
 # Constraints (the design criteria of the bearing; worst over the samples, the worse drop):
-#   peak_raceway_pressure_Pa <= 4200 MPa: materials.allowable_raceway_pressure (ISO 76's 4200 MPa for ball
-#     bearings, the pressure that leaves a permanent set of 1e-4 of the ball diameter)
-#   min_static_safety >= 1: ISO 76's s0 = C0 / P0 for a bearing that may deform slightly once (a touchdown)
+#   peak_raceway_pressure_Pa <= 4200 MPa: materials.allowable_raceway_pressure (ISO 76 bases the static load rating
+#     C0 of ball bearings on 4200 MPa)
+#   min_static_safety >= 1: materials.min_static_safety (ISO 76 and catalogues: s0 = C0 / P0 >= 1 for normal
+#     demands; 1.5-2 are asked against shock, so this is the least the bearing must do)
 #   feasibility_tolerance 1e-3 (4 MPa of the pressure limit): below what the model resolves
-# Uncertainty: contact.friction uniform 0.1-0.3 (docs/MODEL.md §9: dry steel on steel 0.1-0.3; the paper's 0.15,
-#   Table 1, is the nominal value above), 6 Latin-hypercube samples, seed 1, aggregate worst for both.
+# Uncertainty: contact.friction uniform 0.1-0.3 (issue 16: a lightly greased or polished contact to dry steel on
+#   steel, the 0.3 of studies/default_design.yaml; the paper's 0.15, Table 1, is the nominal value above), 6
+#   Latin-hypercube samples, seed 1, aggregate worst for the objective and the constraints.
 # Drops: the paper's two cases (§3) at 3000 and 6000 r/min, 0.5 s each instead of the paper's 1 s: the peak
 #   excursion and the peak ball load come with the first impacts and the onset of the whip, within 0.4 s in every
 #   design tried (peak_excursion_time_s in evaluations.csv); each design is 2 x (1 + 6) = 14 drops of 0.5 s.
-# Run time (measured, 2 cores, `tdb run studies/robust_design.yaml`): see README "Robust design".
+# Run time (measured, 2 cores shared with other work): about 53 s wall, 25 s CPU: 39 robust designs (546 drops),
+#   47 nominal designs (94 drops), 3 sensitivity designs; a rerun with the same -o replays the robust designs.
 
 study:
   name: robust_design
