@@ -153,13 +153,18 @@ nlohmann::ordered_json NumberJson(double value) {
   return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
 }
 
-nlohmann::ordered_json PointJson(const DesignResult& result, const DesignPoint& point,
-                                 const optim::DesignProblem& problem) {
-  nlohmann::ordered_json j;
+// a design's variables by name [SI]
+nlohmann::ordered_json DesignJson(const DesignResult& result, const DesignPoint& point) {
   nlohmann::ordered_json x = nlohmann::ordered_json::object();
   for (std::size_t i = 0; i < point.x_si.size() && i < result.variable_names.size(); ++i)
     x[result.variable_names[i]] = NumberJson(point.x_si[i]);
-  j["x"] = x;
+  return x;
+}
+
+nlohmann::ordered_json PointJson(const DesignResult& result, const DesignPoint& point,
+                                 const optim::DesignProblem& problem) {
+  nlohmann::ordered_json j;
+  j["x"] = DesignJson(result, point);
   j["ok"] = point.ok;
   j["message"] = point.message;
   j["objective"] = NumberJson(point.objective);
@@ -418,10 +423,7 @@ nlohmann::ordered_json RobustJson(const OptimizeDefinition& definition, const op
   };
   auto design = [&](const DesignPoint& point) {
     nlohmann::ordered_json d;
-    nlohmann::ordered_json x = nlohmann::ordered_json::object();
-    for (std::size_t i = 0; i < point.x_si.size() && i < result.variable_names.size(); ++i)
-      x[result.variable_names[i]] = NumberJson(point.x_si[i]);
-    d["x"] = x;
+    d["x"] = DesignJson(result, point);
     d["ok"] = point.ok;
     d["objective"] = NumberJson(point.objective);
     d["feasible"] = point.feasible;

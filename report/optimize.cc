@@ -13,6 +13,7 @@
 #include "report/kinds.h"
 #include "optim/sensitivity.h"
 #include "study/model_keys.h"
+#include "study/units.h"
 
 namespace tdb::report {
 namespace {
@@ -423,15 +424,19 @@ std::string RobustHtml(const Study& study, const Json& robust, std::vector<std::
 
   // the designs and their objective over the samples
   std::string head = "<tr><th>design</th>";
-  for (const OptimizeVariableDef& v : study.optimize.variables)
-    head += fmt::format("<th>{} [{}]</th>", Escape(v.key), Escape(UnitOf(v.key)));
+  for (const OptimizeVariableDef& v : study.optimize.variables) head += "<th>" + Escape(v.key) + "</th>";
   html += "<table>" + head +
           "<th>objective over the samples</th><th>objective per sample: min … max</th><th>feasible over the samples</th></tr>\n";
   for (const Shown& s : shown) {
     const Json d = designs.value(s.key, Json::object());
     std::string row = fmt::format("<tr><td>{}</td>", s.label);
-    for (const OptimizeVariableDef& v : study.optimize.variables)
-      row += "<td class=\"num\">" + Number(d.value("x", Json::object()).value(v.key, Json())) + "</td>";
+    for (const OptimizeVariableDef& v : study.optimize.variables) {
+      // in its engineering unit where a person reads one (0.15 mm), else SI with its unit (1.8e+08 N/m)
+      const double value = NumberOr(d.value("x", Json::object()), v.key);
+      const KeySpec* spec = FindKey(v.key);
+      const std::string engineering = spec && std::isfinite(value) ? InEngineeringUnit(spec->dimension, value) : "";
+      row += "<td class=\"num\">" + Escape(engineering.empty() ? Number(value) + " " + UnitOf(v.key) : engineering) + "</td>";
+    }
     std::vector<double> per_sample;
     for (const Json& j : d.value("sample_objectives", Json::array()))
       if (j.is_number()) per_sample.push_back(j.get<double>());

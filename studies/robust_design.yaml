@@ -11,13 +11,14 @@
 # Latin hypercube over the range, seed 1) and takes the worst sample for the objective and for each constraint;
 # the same run also finds the nominal optimum (friction 0.15 only) and judges it on the same samples.
 # Result (measured, `tdb run studies/robust_design.yaml`; README "Robust design"):
-#   nominal optimum: clearance 0.15 mm, support 2.6e8 N/m and 5e4 N*s/m, where the excursion is least at friction
-#     0.15; over the samples its raceway pressure reaches 4352 MPa (friction 0.28): above the limit
-#   robust optimum: clearance 0.15 mm, support 1.79e8 N/m and 5e4 N*s/m: softer, held by the raceway-pressure
-#     limit at the worst sample (4192 MPa); it costs excursion, 0.564 against 0.515 mm at the nominal friction and
-#     0.673 against 0.649 mm at the worst sample
-#   both exceed the 0.6 mm air gap above a friction of about 0.22: in this box no design keeps the rotor off the
-#     magnetic bearings at friction 0.3, which the nominal optimization alone does not show
+#   nominal optimum: clearance 0.15 mm, support 2.16e8 N/m and 5e4 N*s/m, where the excursion is least at friction
+#     0.15 (0.52 mm); over the samples its raceway pressure reaches 4233 MPa (friction 0.28): above the limit
+#   robust optimum: clearance 0.15 mm, support 1e8 N/m and 5e4 N*s/m: the softest support of the box, which keeps
+#     the raceways at 4165 MPa at the worst sample; it costs excursion, 0.54 against 0.52 mm at the nominal
+#     friction and 0.678 against 0.647 mm at the worst sample
+#   both exceed the 0.6 mm air gap at the samples of friction 0.26 and 0.28 (the robust one from 0.22): in this box
+#     no design keeps the rotor off the magnetic bearings at friction 0.3, which the nominal optimization alone
+#     does not show
 # The report's "Robust design" section shows both designs over the samples, with the metrics against friction.
 #
 # Design variables, and why not the friction: the friction is what is uncertain, so it cannot be designed (the
@@ -36,11 +37,13 @@
 # Uncertainty: contact.friction uniform 0.1-0.3 (issue 16: a lightly greased or polished contact to dry steel on
 #   steel, the 0.3 of studies/default_design.yaml; the paper's 0.15, Table 1, is the nominal value above), 6
 #   Latin-hypercube samples, seed 1, aggregate worst for the objective and the constraints.
-# Drops: the paper's two cases (§3) at 3000 and 6000 r/min, 0.5 s each instead of the paper's 1 s: the peak
-#   excursion and the peak ball load come with the first impacts and the onset of the whip, within 0.4 s in every
-#   design tried (peak_excursion_time_s in evaluations.csv); each design is 2 x (1 + 6) = 14 drops of 0.5 s.
-# Run time (measured, 2 cores shared with other work): about 53 s wall, 25 s CPU: 39 robust designs (546 drops),
-#   47 nominal designs (94 drops), 3 sensitivity designs; a rerun with the same -o replays the robust designs.
+# Drops: the paper's two cases (§3) at 3000 and 6000 r/min, 1 s each (its Figure 6, as the default study): the
+#   whip's orbit still grows late in the second in some designs (peak_excursion_time_s in evaluations.csv), so the
+#   objective is the peak excursion within the first second, as every peak metric of a drop; each design is
+#   2 x (1 + 6) = 14 drops.
+# Run time (measured, 2 cores shared with other work): 71 s wall, 27 s CPU: 30 robust designs (420 drops), 43
+#   nominal designs (86 drops), 3 sensitivity designs and the nominal optimum over the samples; a rerun with the
+#   same -o replays the robust designs (and the nominal run's where they coincide).
 
 study:
   name: robust_design
@@ -131,7 +134,7 @@ environment:
   gravity: 9.81 m/s^2
 
 simulation:
-  duration: 0.5 s                  # the peaks come within it (see the header); the paper's Figure 6 runs 1 s
+  duration: 1 s                    # the paper's Figure 6
   output_interval: 0.1 ms
 
 optimize:
