@@ -252,6 +252,10 @@ std::string OptimizeSectionYaml(const OptimizeDefinition& d, bool example) {
            "");
   }
   if (!d.uncertain.parameters.empty()) out += UncertainSectionYaml(d.uncertain);
+  if (example)  // robust design, documented but off: every design would cost S x (1 + samples) drops
+    line("  # uncertain: {parameters: [{key: contact.friction, lower: 0.1, upper: 0.3}], samples: 6, seed: 1}",
+         "robust design (README): {key, lower, upper} or {key, mean, std}; sampling lhs | sobol; aggregate "
+         "worst | mean | quantile (quantile: 0.9)");
   line("  optimizer:", "LN_COBYLA | LN_BOBYQA | LN_SBPLX | LN_NELDERMEAD | GN_DIRECT_L | GN_CRS2_LM | GN_ISRES | "
                        "GN_MLSL_LDS | AUGLAG | IPOPT");
   line(std::string("    algorithm: ") + optim::AlgorithmName(d.algorithm), "");

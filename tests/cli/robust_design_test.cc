@@ -178,6 +178,16 @@ TEST_F(RobustDesignTest, RunsTheRobustAndTheNominalOptimumOverTheSameSamplesAndR
   EXPECT_NEAR(r["nominal_run"]["objective_nominal"].get<double>(),
               nominal_force("nominal_optimum") / nominal_force("baseline"), 1e-12);
 
+  // the report's robust section: both optima over the samples, one plot per objective and constraint metric
+  const Outcome report = Tdb({"report", "out"});
+  ASSERT_EQ(report.status, 0) << report.err;
+  const std::string html = Read(dir_ / "out" / "report.html");
+  EXPECT_THAT(html, HasSubstr("<h2>Robust design: the nominal and the robust optimum over the samples</h2>"));
+  EXPECT_THAT(html, HasSubstr("<tr><td>nominal optimum</td>"));
+  EXPECT_THAT(html, HasSubstr("<tr><td>robust optimum</td>"));
+  for (const char* title : {"peak_radial_force_N over the samples", "temperature_rise_K.inner_ring over the samples"})
+    EXPECT_THAT(html, HasSubstr(title));
+
   // a rerun replays every design (the nominal run's too, where the robust run had them) and gives the same
   const Outcome again = Run(RobustStudy(kSection), "out");
   ASSERT_EQ(again.status, 0) << again.err;
