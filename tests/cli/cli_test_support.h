@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -33,6 +34,15 @@ inline std::string Read(const std::filesystem::path& path) {
 
 inline void Write(const std::filesystem::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
+}
+
+// the paper's model sections (studies/paper_3000rpm.yaml) as an optimize study named `name`, with `section` (the
+// optimize section's text) appended
+inline std::string PaperOptimizeStudy(const std::string& name, const std::string& section) {
+  std::string text = Read(TDB_SOURCE_DIR "/studies/paper_3000rpm.yaml");
+  text = std::regex_replace(text, std::regex("\n  name: [^\n]*"), "\n  name: " + name);
+  text = std::regex_replace(text, std::regex("\n  kind: simulate"), "\n  kind: optimize");
+  return text + "\n" + section;
 }
 
 // shell-quoted, so that arguments with spaces ("0.3 mm") arrive as one argument

@@ -33,10 +33,7 @@ using ::testing::HasSubstr;
 
 // the paper's model sections as an optimize study named `name`, with `section` appended
 std::string OptimizeStudy(const std::string& name, const std::string& section) {
-  std::string text = Read(TDB_SOURCE_DIR "/studies/paper_3000rpm.yaml");
-  text = std::regex_replace(text, std::regex("\n  name: [^\n]*"), "\n  name: " + name);
-  text = std::regex_replace(text, std::regex("\n  kind: simulate"), "\n  kind: optimize");
-  return text + "\n" + section;
+  return tdb_test::PaperOptimizeStudy(name, section);
 }
 
 const char kSection[] = R"(optimize:

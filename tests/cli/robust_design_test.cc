@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -25,13 +24,7 @@ using tdb_test::Write;
 using Json = nlohmann::json;
 using ::testing::HasSubstr;
 
-// the paper's model sections as an optimize study with `section` appended
-std::string RobustStudy(const std::string& section) {
-  std::string text = Read(TDB_SOURCE_DIR "/studies/paper_3000rpm.yaml");
-  text = std::regex_replace(text, std::regex("\n  name: [^\n]*"), "\n  name: robust");
-  text = std::regex_replace(text, std::regex("\n  kind: simulate"), "\n  kind: optimize");
-  return text + "\n" + section;
-}
+std::string RobustStudy(const std::string& section) { return tdb_test::PaperOptimizeStudy("robust", section); }
 
 const char kSection[] = R"(optimize:
   scenarios:
@@ -168,8 +161,9 @@ TEST_F(RobustDesignTest, RunsTheRobustAndTheNominalOptimumOverTheSameSamplesAndR
   // the robust optimum is the best feasible design of the robust run: never worse over the samples than the
   // nominal optimum judged on the same samples, when that one is feasible
   const Json& nominal = r["designs"]["nominal_optimum"];
-  if (nominal["feasible"].get<bool>())
+  if (nominal["feasible"].get<bool>()) {
     EXPECT_LE(o["optimum"]["objective"].get<double>(), nominal["objective"].get<double>() * (1 + 1e-12));
+  }
   // the nominal cases are the nominal run's drops: its objective at its optimum is the nominal optimum's nominal
   // force over the baseline's (the nominal run's reference)
   auto nominal_force = [&](const char* design) {
