@@ -484,7 +484,9 @@ std::string RobustHtml(const Study& study, const Json& robust, std::vector<std::
       }
   }
   html += "</table>\n<p class=\"note\">A red cell is beyond its constraint's limit. The nominal column is the drop at "
-          "the model's values (not one of the samples); the objective and the constraints are taken over the samples only.</p>\n";
+          "the model's values (not one of the samples); the objective and the constraints are taken over the samples only. "
+          "The sections below (verdicts, baseline and optimum, the drops) show the robust optimum's drops at the model's "
+          "values; their objective is the one over the samples.</p>\n";
 
   // the metrics against the first uncertain key's sampled value, both optima and every scenario
   const Json values = robust.value("sample_values", Json::array());

@@ -41,9 +41,10 @@
 #   whip's orbit still grows late in the second in some designs (peak_excursion_time_s in evaluations.csv), so the
 #   objective is the peak excursion within the first second, as every peak metric of a drop; each design is
 #   2 x (1 + 6) = 14 drops.
-# Run time (measured, 2 cores shared with other work): 71 s wall, 27 s CPU: 30 robust designs (420 drops), 43
-#   nominal designs (86 drops), 3 sensitivity designs and the nominal optimum over the samples; a rerun with the
-#   same -o replays the robust designs (and the nominal run's where they coincide).
+# Run time (measured, `time tdb run`, 2 cores): 43 s wall, 27 s CPU (71 s wall while other work shared the cores):
+#   30 robust designs (420 drops), 43 nominal designs (86 drops), 3 sensitivity designs and the nominal optimum
+#   over the samples; a rerun with the same -o replays the robust designs and takes 9 s (the nominal run's designs
+#   that are not among them are simulated again: 38 of 43).
 
 study:
   name: robust_design
