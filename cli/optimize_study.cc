@@ -140,6 +140,8 @@ OptimizeUncertaintyDef ParseUncertainSection(const YamlNode& u, const OptimizeDe
                                              std::map<std::string, Location>* where) {
   CheckKeys(u, {"parameters", "samples", "sampling", "seed", "aggregate", "quantile"}, {"parameters"});
   (*where)["uncertain"] = u.where;
+  // the front's solves and the nominal comparison are two runs of their own each: not combined (yet)
+  if (d.pareto) u.Fail("a Pareto front over a sample set is not supported: give optimize.pareto or optimize.uncertain");
   OptimizeUncertaintyDef def;
   const YamlNode& parameters = u.Get("parameters");
   if (!parameters.IsSequence() || parameters.size() == 0)
@@ -197,11 +199,31 @@ OptimizeUncertaintyDef ParseUncertainSection(const YamlNode& u, const OptimizeDe
   return def;
 }
 
+// `pareto: {metric, aggregate, points}`: the second objective of a front (optim/pareto.h)
+ParetoDefinition ParseParetoSection(const YamlNode& pareto, std::map<std::string, Location>* where) {
+  CheckKeys(pareto, {"metric", "aggregate", "points"}, {"metric"});
+  (*where)["pareto"] = pareto.where;
+  ParetoDefinition p;
+  const YamlNode& metric = pareto.Get("metric");
+  p.metric = Text(metric);
+  CheckObjectiveMetric(metric);  // a continuous quantity, as an objective term's
+  (*where)["pareto.metric"] = metric.where;
+  if (const YamlNode* aggregate = pareto.Find("aggregate"))
+    p.aggregate = OneOf(*aggregate, AggregationNames({optim::Aggregation::kMax, optim::Aggregation::kMean})) == "mean"
+                      ? optim::Aggregation::kMean
+                      : optim::Aggregation::kMax;
+  if (const YamlNode* points = pareto.Find("points")) {
+    p.points = static_cast<int>(Integer(*points, 3, 50));
+    (*where)["pareto.points"] = points->where;
+  }
+  return p;
+}
+
 }  // namespace
 
 const std::vector<std::string>& OptimizeSectionKeys() {
   static const std::vector<std::string> keys = {"scenarios", "design_variables", "objective", "constraints",
-                                                "optimizer", "uncertain"};
+                                                "pareto", "optimizer", "uncertain"};
   return keys;
 }
 
@@ -359,6 +381,9 @@ OptimizeDefinition ParseOptimizeSection(const YamlNode& section, const StudyPara
     }
   }
 
+  // a Pareto front: the objective against a second metric
+  if (const YamlNode* pareto = section.Find("pareto")) d.pareto = ParseParetoSection(*pareto, &where);
+
   // optimizer
   if (const YamlNode* o = section.Find("optimizer")) {
     CheckKeys(*o, {"algorithm", "local_algorithm", "max_evaluations", "max_time", "xtol_rel", "ftol_rel",
@@ -396,6 +421,9 @@ OptimizeDefinition ParseOptimizeSection(const YamlNode& section, const StudyPara
   const optim::DesignProblem problem = BuildDesignProblem(d, base);
   if (const auto issue = optim::FindProblem(problem))
     Fail(Locate(where, issue->key, section_at), "optimize." + issue->key, issue->message);
+  if (d.pareto)
+    if (const auto issue = optim::FindProblem(problem, ParetoSpecOf(*d.pareto)))
+      Fail(Locate(where, issue->key, section_at), "optimize." + issue->key, issue->message);
   d.where[""] = section_at.Prefix();
   for (const auto& [path, location] : where) d.where[path] = location.Prefix();
   return d;

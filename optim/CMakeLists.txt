@@ -14,6 +14,7 @@ add_library(tdb_optim STATIC
   optimize_design.cc
   optimizer.cc
   optimizer_options.cc
+  pareto.cc
   sensitivity.cc
   uncertainty.cc)
 add_library(tdb::optim ALIAS tdb_optim)

@@ -549,6 +549,8 @@ KindReport OptimizeReport(const fs::path& folder, const Study& study, const Json
   std::string& body = report.body;
   if (!o.empty()) {
     const std::string holds = HoldsHtml(study, o);
+    const std::string pareto = ParetoHtml(study, o, &report.plots);
+    if (!pareto.empty()) body += "<h2>Pareto front</h2>\n" + pareto;
     if (!holds.empty()) body += "<h2>What holds the optimum</h2>\n" + holds;
     if (o.contains("robust")) {
       std::vector<std::string> robust_svgs;

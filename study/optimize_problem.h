@@ -5,6 +5,7 @@
 
 #include "optim/design_problem.h"
 #include "optim/optimizer.h"
+#include "optim/pareto.h"
 #include "study/study.h"
 
 namespace tdb::study {
@@ -16,6 +17,9 @@ optim::DesignProblem BuildDesignProblem(const OptimizeDefinition& definition, co
 // above is expanded over its sample set when it has parameters (optim::RobustProblem; std::invalid_argument
 // when it is not valid: read it through the CLI, which refuses it located).
 optim::Uncertainty UncertaintyOf(const OptimizeUncertaintyDef& definition);
+
+// The second objective of the section's Pareto front.
+optim::ParetoSpec ParetoSpecOf(const ParetoDefinition& definition);
 
 // The optimizer settings of the section; `max_threads` <= 0: every core.
 optim::OptimizerOptions OptimizerOptionsOf(const OptimizeDefinition& definition, int max_threads);
