@@ -141,7 +141,8 @@ OptimizeUncertaintyDef ParseUncertainSection(const YamlNode& u, const OptimizeDe
   CheckKeys(u, {"parameters", "samples", "sampling", "seed", "aggregate", "quantile"}, {"parameters"});
   (*where)["uncertain"] = u.where;
   // the front's solves and the nominal comparison are two runs of their own each: not combined (yet)
-  if (d.pareto) u.Fail("a Pareto front over a sample set is not supported: give optimize.pareto or optimize.uncertain");
+  if (d.pareto)
+    Fail(u.key_where, u.key, "a Pareto front over a sample set is not supported: give optimize.pareto or optimize.uncertain");
   OptimizeUncertaintyDef def;
   const YamlNode& parameters = u.Get("parameters");
   if (!parameters.IsSequence() || parameters.size() == 0)

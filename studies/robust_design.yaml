@@ -11,20 +11,20 @@
 # Latin hypercube over the range, seed 1) and takes the worst sample for the objective and for each constraint;
 # the same run also finds the nominal optimum (friction 0.15 only) and judges it on the same samples.
 # Result (measured, `tdb run studies/robust_design.yaml`; README "Robust design"):
-#   nominal optimum: clearance 0.15 mm, support 2.16e8 N/m and 5e4 N*s/m, where the excursion is least at friction
-#     0.15 (0.52 mm); over the samples its raceway pressure reaches 4233 MPa (friction 0.28): above the limit
-#   robust optimum: clearance 0.15 mm, support 1e8 N/m and 5e4 N*s/m: the softest support of the box, which keeps
-#     the raceways at 4165 MPa at the worst sample; it costs excursion, 0.54 against 0.52 mm at the nominal
-#     friction and 0.678 against 0.647 mm at the worst sample
+#   nominal optimum: clearance 0.15 mm, support 2.31e8 N/m and 5e4 N*s/m, where the excursion is least at friction
+#     0.15 (0.52 mm); over the samples its raceway pressure reaches 4270 MPa (friction 0.28): above the limit
+#   robust optimum: clearance 0.15 mm, support 1.79e8 N/m and 5e4 N*s/m: softer, held by the raceway-pressure
+#     limit at the worst sample (4192 MPa, active); it costs excursion, 0.565 against 0.521 mm at the nominal
+#     friction and 0.675 against 0.647 mm at the worst sample
 #   both exceed the 0.6 mm air gap at the samples of friction 0.26 and 0.28 (the robust one from 0.22): in this box
 #     no design keeps the rotor off the magnetic bearings at friction 0.3, which the nominal optimization alone
 #     does not show
 # The report's "Robust design" section shows both designs over the samples, with the metrics against friction.
 #
 # Design variables, and why not the friction: the friction is what is uncertain, so it cannot be designed (the
-# default study's friction variable, which the optimizer drove to its 0.05 bound, assumes a coating whose
-# coefficient is known); what the designer does choose is the clearance and the support's stiffness and damping.
-#   radial clearance 0.15-0.5 mm, support stiffness 1e8-8e9 N/m (log), support damping 1e3-5e4 N*s/m (log): the
+# default study's friction variable assumes a coating whose coefficient is known); what the designer does choose
+# is the clearance and the support's stiffness and damping.
+#   radial clearance 0.15-0.5 mm, support stiffness 1e7-8e9 N/m (log), support damping 1e3-5e4 N*s/m (log): the
 #   default study's bounds, each a limit of the machine (studies/default_design.yaml gives their sources)
 # Objective: the larger of the two drops' peak excursion (peak_excursion_m), worst over the samples; reference: the
 #   baseline's (the paper's design), so that J = 1 is the paper design's worst case.
@@ -41,10 +41,10 @@
 #   whip's orbit still grows late in the second in some designs (peak_excursion_time_s in evaluations.csv), so the
 #   objective is the peak excursion within the first second, as every peak metric of a drop; each design is
 #   2 x (1 + 6) = 14 drops.
-# Run time (measured, `time tdb run`, 2 cores): 43 s wall, 27 s CPU (71 s wall while other work shared the cores):
-#   30 robust designs (420 drops), 43 nominal designs (86 drops), 3 sensitivity designs and the nominal optimum
-#   over the samples; a rerun with the same -o replays the robust designs and takes 9 s (the nominal run's designs
-#   that are not among them are simulated again: 38 of 43).
+# Run time (measured, `time tdb run`, 2 cores shared with other work): 49 s wall, 31 s CPU: 36 robust designs
+#   (504 drops), 38 nominal designs (76 drops), 3 sensitivity designs and the nominal optimum over the samples; a
+#   rerun with the same -o replays the robust designs and takes 7 s (the nominal run's designs that are not among
+#   them are simulated again).
 
 study:
   name: robust_design
@@ -144,7 +144,7 @@ optimize:
     - {name: drop_6000rpm, set: {rotor.drop_speed: 6000 rpm}}
   design_variables:                # initial: the paper's design; bounds: studies/default_design.yaml
     - {key: tdb.radial_clearance, lower: 0.15 mm, upper: 0.5 mm, initial: 0.3 mm, scale: linear}
-    - {key: tdb.support.radial_stiffness, lower: 1e8 N/m, upper: 8e9 N/m, initial: 8.335e8 N/m, scale: log}
+    - {key: tdb.support.radial_stiffness, lower: 1e7 N/m, upper: 8e9 N/m, initial: 8.335e8 N/m, scale: log}
     - {key: tdb.support.radial_damping, lower: 1e3 N*s/m, upper: 5e4 N*s/m, initial: 5e3 N*s/m, scale: log}
   objective: {terms: [{metric: peak_excursion_m, weight: 1}], aggregate: max}
   constraints:

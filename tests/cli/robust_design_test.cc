@@ -97,6 +97,8 @@ TEST_F(RobustDesignTest, RefusesBadInputWithItsLocation) {
       {"a quantile outside [0, 1]", "aggregate: worst", "aggregate: {objective: quantile}\n    quantile: 1.5",
        "quantile: 1.5", "1.5", "optimize.uncertain.quantile:"},
       {"a misspelt key", "seed: 4", "sead: 4", "sead: 4", "sead", "optimize.uncertain.sead: unknown key"},
+      {"a Pareto front over the samples", "  uncertain:\n", "  pareto: {metric: peak_axial_force_N}\n  uncertain:\n",
+       "  uncertain:", "uncertain", "optimize.uncertain: a Pareto front over a sample set is not supported"},
   };
   for (const BadCase& c : cases) {
     std::string section = kSection;
