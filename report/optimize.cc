@@ -458,7 +458,10 @@ std::string RobustHtml(const Study& study, const Json& robust, std::vector<std::
   std::stable_sort(first.begin(), first.end(), [](const auto& a, const auto& b) {
     return (Text(a.second, "role") == "objective") > (Text(b.second, "role") == "objective");
   });
-  auto unit_text = [](const std::string& unit) { return unit == "-" || unit.empty() ? std::string() : " " + unit; };
+  // a limit's unit after its number: none for a dimensionless one ("≥ 1", not "≥ 1 1")
+  auto unit_text = [](const std::string& unit) {
+    return unit == "-" || unit == "1" || unit.empty() ? std::string() : " " + unit;
+  };
   html += fmt::format("<table><tr><th>metric</th><th>scenario</th><th>design</th><th>unit</th><th>nominal</th>"
                       "<th>min</th><th>median</th><th>{:g} % quantile</th><th>max</th></tr>\n", 100 * q);
   for (const auto& [metric, entry] : first) {
@@ -498,7 +501,7 @@ std::string RobustHtml(const Study& study, const Json& robust, std::vector<std::
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return x[a] < x[b]; });
   const char* colours[] = {"#d62728", "#1f77b4"};
-  const std::string key_unit = UnitOf(key).empty() ? "-" : UnitOf(key);
+  const std::string key_unit = UnitOf(key).empty() || UnitOf(key) == "-" ? "1" : UnitOf(key);  // [1]: dimensionless
   for (const auto& [metric, entry] : first) {
     const auto [unit, scale] = EngineeringUnit(Text(entry, "unit"));
     Plot plot{metric + " over the samples", key + " [" + key_unit + "]", metric + " [" + unit + "]", {}, "",
