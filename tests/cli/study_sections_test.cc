@@ -196,7 +196,7 @@ TEST(SectionKeys, WrittenTwiceOrMissing) {
             "s.yaml:4:7: calibrate.drops[0].file: is missing (calibrate.drops[0] needs: file, columns)");
   EXPECT_EQ(ErrorOf("study: {kind: optimize}\noptimize:\n"),
             "s.yaml:2:1: optimize: is a section: expected its keys beneath it (scenarios, design_variables, "
-            "objective, constraints, optimizer, uncertain), got nothing");
+            "objective, constraints, pareto, optimizer, uncertain), got nothing");
 }
 
 // ---- --set on the items of lists: the loaded study has the value
