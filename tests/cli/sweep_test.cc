@@ -521,8 +521,9 @@ TEST_F(Sweep, TwoIdenticalSweepsIntoOneFolderLeaveOneWholeSweep) {
   EXPECT_TRUE((codes[0] == 0 && (codes[1] == 0 || codes[1] == 5)) || (codes[1] == 0 && codes[0] == 5))
       << codes[0] << " " << codes[1] << "\n" << Read(dir_ / "first.stderr") << Read(dir_ / "second.stderr");
   for (int k = 0; k < 2; ++k) {
-    if (codes[k] == 5)
+    if (codes[k] == 5) {
       EXPECT_THAT(Read(dir_ / (k == 0 ? "first.stderr" : "second.stderr")), HasSubstr("is being written by another tdb run (pid "));
+    }
   }
   // the folder holds what one undisturbed run writes
   ASSERT_EQ(Tdb({"run", "twin.yaml", "-o", "alone", "--threads", "1", "--no-report", "-q"}).status, 0);

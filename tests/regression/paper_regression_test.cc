@@ -122,8 +122,11 @@ TEST(PaperRegressionTest, Drop6000rpm) {
   EXPECT_EQ(StateOf(v, "raceway_pressure"), "fail");
   EXPECT_EQ(StateOf(v, "excursion_air_gap"), "fail");
   EXPECT_EQ(StateOf(v, "temperature"), "review");  // 141 degC against 150 degC, not settled
-  for (const study::Verdict& each : v)
-    if (each.name == "temperature") EXPECT_NE(each.reason.find("not settled"), std::string::npos) << each.reason;
+  for (const study::Verdict& each : v) {
+    if (each.name == "temperature") {
+      EXPECT_NE(each.reason.find("not settled"), std::string::npos) << each.reason;
+    }
+  }
   EXPECT_EQ(StateOf(v, "lubricant_temperature"), "fail");
   EXPECT_EQ(StateOf(v, "whirl_state"), "review");  // dry-friction whip
 }
