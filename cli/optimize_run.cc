@@ -519,12 +519,15 @@ std::string RobustBrief(const optim::DesignProblem& problem, const DesignResult&
   auto line = [&](const char* what, const DesignPoint& point) {
     std::string x;
     for (std::size_t i = 0; i < point.x_si.size(); ++i)
-      x += fmt::format("{}{} = {:.5g}", i ? ", " : "", problem.variables[i].name, point.x_si[i]);
+      x += fmt::format("{}{} = {}", i ? ", " : "", problem.variables[i].name,
+                       study::ReadableKeyValue(problem.variables[i].name, point.x_si[i]));
     std::string metrics;
     for (const optim::ObjectiveTerm& term : problem.objective.terms)
       for (const optim::MetricSpread& s : optim::SpreadOverSamples(problem, point.scenarios, term.metric, 1.0))
-        metrics += fmt::format("; {} {} {:.4g} nominal, {:.4g}..{:.4g} over the samples", s.scenario, term.metric,
-                               s.nominal, s.min, s.max);
+        metrics += fmt::format("; {} {} {} nominal, {} .. {} over the samples", s.scenario, term.metric,
+                               study::ReadableMetricValue(term.metric, s.nominal),
+                               study::ReadableMetricValue(term.metric, s.min),
+                               study::ReadableMetricValue(term.metric, s.max));
     return fmt::format("    {}: J = {:.6g}{} ({}){}\n", what, point.objective, point.feasible ? "" : " INFEASIBLE", x,
                        metrics);
   };
