@@ -41,7 +41,7 @@
 #   whip's orbit still grows late in the second in some designs (peak_excursion_time_s in evaluations.csv), so the
 #   objective is the peak excursion within the first second, as every peak metric of a drop; each design is
 #   2 x (1 + 6) = 14 drops.
-# Run time (measured, `time tdb run`, 2 cores shared with other work): 49 s wall, 31 s CPU: 36 robust designs
+# Run time (measured, `time tdb run`): 16 s on the 2-core machine alone (49 s while it was shared): 36 robust designs
 #   (504 drops), 38 nominal designs (76 drops), 3 sensitivity designs and the nominal optimum over the samples; a
 #   rerun with the same -o replays the robust designs and takes 7 s (the nominal run's designs that are not among
 #   them are simulated again).
