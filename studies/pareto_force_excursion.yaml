@@ -16,8 +16,8 @@
 #     the inner ring move together on the soft support and never touch radially), a regime the peak radial force
 #     alone does not judge (its cost is the end face's rub; give materials.max_end_face_power_density to judge it)
 #   points 10: the two anchors and 8 solves between them
-# Result (measured 2026-12-22, `tdb run studies/pareto_force_excursion.yaml`, 2 cores shared with other work):
-#   10 points on the front in 45 s (about 310 designs, 2 drops each): from 3.5 kN at 0.454 mm (support 1e7 N/m,
+# Result (measured 2026-12-22, `tdb run studies/pareto_force_excursion.yaml`, the idle 2-core machine):
+#   10 points on the front in 15 s (309 designs, 2 drops each): from 3.5 kN at 0.454 mm (support 1e7 N/m,
 #   the softest in the box) to 32 kN at 0.380 mm (1.5e8 N/m); the clearance stays at its 0.15 mm bound and the
 #   damping at 5e4 N*s/m all along: only the support stiffness trades force for excursion, at about -170 kN per mm
 #   near the soft end and -950 kN per mm near the stiff end. Knee: 17 kN at 0.396 mm (7.2e7 N/m).
