@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <functional>
 #include <utility>
 
 #include <Eigen/Dense>
@@ -46,12 +47,13 @@ class HistoryCallback final : public ceres::IterationCallback {
  public:
   HistoryCallback(std::vector<IterationRecord>* history, const Evaluator& evaluator,
                   const DropsCostFunction& cost_function, double standard_error_tolerance,
-                  std::chrono::steady_clock::time_point start)
+                  std::chrono::steady_clock::time_point start, std::function<void(const IterationRecord&)> report)
       : history_(history),
         evaluator_(evaluator),
         cost_function_(cost_function),
         tolerance_(standard_error_tolerance),
-        start_(start) {}
+        start_(start),
+        report_(std::move(report)) {}
   double stopped_at() const { return stopped_at_; }
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
     IterationRecord record;
@@ -64,6 +66,7 @@ class HistoryCallback final : public ceres::IterationCallback {
     record.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     record.simulations = evaluator_.simulations();
     history_->push_back(record);
+    if (report_) report_(record);
     if (tolerance_ > 0 && record.step_successful) {
       const double length = cost_function_.GaussNewtonStepInStandardErrors();
       if (std::isfinite(length) && length < tolerance_) {
@@ -80,6 +83,7 @@ class HistoryCallback final : public ceres::IterationCallback {
   const DropsCostFunction& cost_function_;
   double tolerance_;
   std::chrono::steady_clock::time_point start_;
+  std::function<void(const IterationRecord&)> report_;
   double stopped_at_ = kNaN;
 };
 
@@ -261,7 +265,8 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
   // no projected line search on the bounds: each of its trial points needs a Jacobian (2 p simulations per
   // drop); the trust-region step is still clamped to the bounds
   solver_options.max_num_line_search_step_size_iterations = 0;
-  HistoryCallback history(&result.history, evaluator, cost_function, options.standard_error_tolerance, start);
+  HistoryCallback history(&result.history, evaluator, cost_function, options.standard_error_tolerance, start,
+                          options.on_iteration);
   solver_options.callbacks.push_back(&history);
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &ceres_problem, &summary);
@@ -466,6 +471,16 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
   result.identifiable = std::all_of(result.estimates.begin(), result.estimates.end(),
                                     [](const ParameterEstimate& e) { return e.identifiable; }) &&
                         !rank_deficient;
+  // Stopped at the iteration limit, the point is not a verified minimum: its Jacobian says nothing certain about
+  // what the data determine, so no output may call the parameters identifiable (the console, summary.json and the
+  // report all read this flag and the warning).
+  if (result.status == CalibrationStatus::kNoConvergence) {
+    result.identifiable = false;
+    result.warnings.push_back("identifiability not established: the fit stopped at the iteration limit after " +
+                              std::to_string(result.history.empty() ? 0 : result.history.back().iteration) +
+                              " iterations (no_convergence), the estimates are not a verified minimum (raise "
+                              "calibrate.max_iterations)");
+  }
 
   // residual RMS per term, feature comparisons and traces
   for (const SeriesTerm& term : setup.series) {
@@ -557,6 +572,13 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
   return result;
 }
 
+std::string MultiplicativeInterval(double value, double log_standard_error, const std::string& unit) {
+  if (!std::isfinite(log_standard_error)) return "× / ÷ ? (95 %: not determined)";
+  const double factor = std::exp(1.96 * log_standard_error);  // the 95 % band of a Gaussian ln(value)
+  return "× / ÷ " + Num(factor, 3) + " (95 %: " + Num(value / factor, 3) + " … " + Num(value * factor, 3) +
+         (unit.empty() ? "" : " " + unit) + ")";
+}
+
 std::string CalibrationResult::BriefReport() const {
   std::ostringstream out;
   out << "calibration: " << CalibrationStatusName(status);
@@ -569,15 +591,14 @@ std::string CalibrationResult::BriefReport() const {
   if (!ok()) return out.str();
   out << "  cost " << Num(initial_cost, 4) << " -> " << Num(final_cost, 4) << " over " << residual_count
       << " residuals, " << fitted_count << " fitted; s^2 = " << Num(residual_variance, 3) << "\n";
-  out << "estimates (+- 1 standard error):\n";
+  out << "estimates (+- 1 standard error; log-scaled: × / ÷ the 95 % factor):\n";
   for (const auto& e : estimates) {
     out << "  " << std::left << std::setw(32) << e.name << std::right << std::setw(12) << Num(e.value, 5) << " "
         << e.unit;
     if (std::isinf(e.standard_error))
       out << "  +- (not identifiable)";
     else if (e.log_scale)
-      out << "  x/ " << Num(std::exp(e.log_standard_error), 4) << " (+- " << Num(e.standard_error, 3) << ", "
-          << Num(100 * e.relative_standard_error, 3) << " %)";
+      out << "  " << MultiplicativeInterval(e.value, e.log_standard_error, e.unit);
     else
       out << "  +- " << Num(e.standard_error, 3) << " (" << Num(100 * e.relative_standard_error, 3) << " %)";
     out << "   initial " << Num(e.initial, 5) << (e.at_bound ? "  [on a bound]" : "")

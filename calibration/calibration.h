@@ -148,6 +148,10 @@ struct CalibrationResult {
   std::string BriefReport() const;
 };
 
+// A log-scaled estimate's 95 % band written plainly: "× / ÷ 1.8 (95 %: 1.2e+08 … 3.8e+08 N/m)"; the factor is
+// exp(1.96 SE(ln value)).
+std::string MultiplicativeInterval(double value, double log_standard_error, const std::string& unit);
+
 CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrationOptions& options = {});
 
 }  // namespace tdb::calibration

@@ -16,6 +16,8 @@
 
 namespace tdb::calibration {
 
+struct IterationRecord;  // calibration/calibration.h
+
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // A residual term with `drop = kEveryDrop` applies to every drop that recorded its channel(s).
 inline constexpr std::size_t kEveryDrop = static_cast<std::size_t>(-1);
@@ -127,6 +129,9 @@ struct CalibrationOptions {
   // [-] > 0; a parameter whose relative standard error (of ln(value) when log-scaled, else SE / |value|)
   // exceeds it is reported as not identifiable: the data cannot tell it from zero or a factor e
   double max_relative_standard_error = 1.0;
+  // called after every Ceres iteration (from the solver's thread; iteration 0 is the initial point), e.g. for a
+  // progress line; empty: none. Not part of the result: the same record lands in CalibrationResult::history.
+  std::function<void(const IterationRecord&)> on_iteration;
   bool IsValid(std::string* why) const;
 };
 

@@ -1,5 +1,6 @@
 #include "cli/calibrate_run.h"
 
+#include <chrono>
 #include <string>
 
 #include <fmt/format.h>
@@ -9,6 +10,7 @@
 #include "cli/csv.h"
 #include "cli/effective_study.h"
 #include "cli/json_codec.h"
+#include "cli/progress_bar.h"
 #include "cli/results_writer.h"
 #include "study/calibrate_problem.h"
 #include "study/calibration_verdicts.h"
@@ -117,9 +119,22 @@ std::string TracesCsv(const cal::CalibrationResult& result) {
 
 }  // namespace
 
-CalibrateRun RunCalibrate(const Study& study, const std::filesystem::path& folder) {
+CalibrateRun RunCalibrate(const Study& study, const std::filesystem::path& folder, const ConsoleLine& say) {
   const cal::CalibrationProblem problem = BuildCalibrationProblem(*study.calibrate, study.parameters);
-  CalibrateRun run{cal::Calibrate(problem, study.calibrate->options), {}};
+  // the console: a line per iteration at most once a second (a fit of 20-30 s is otherwise silent)
+  cal::CalibrationOptions options = study.calibrate->options;
+  CalibrationProgress progress;
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&start] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  if (say)
+    options.on_iteration = [&](const cal::IterationRecord& r) {
+      const std::string line =
+          progress.Add({r.iteration, r.cost, r.step_norm, r.step_successful, r.simulations}, elapsed());
+      if (!line.empty()) say(line);
+    };
+  CalibrateRun run{cal::Calibrate(problem, options), {}};
+  if (say)
+    if (const std::string line = progress.Finish(elapsed()); !line.empty()) say(line);
   const cal::CalibrationResult& result = run.result;
   run.verdicts = study::JudgeCalibration(problem, result);
   WriteFileAtomically(folder / "summary.json", SummaryJson(study, result, run.verdicts));

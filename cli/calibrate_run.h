@@ -6,6 +6,8 @@
 #define TDB_CLI_CALIBRATE_RUN_H_
 
 #include <filesystem>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "calibration/calibration.h"
@@ -21,7 +23,9 @@ struct CalibrateRun {
 
 // Runs the calibration of `study` into `folder` (study.yaml is already there) and writes its files before it
 // returns. Throws OutputError.
-CalibrateRun RunCalibrate(const Study& study, const std::filesystem::path& folder);
+// `say`, when given, prints a progress line now and then during the fit (cli/progress_bar.h CalibrationProgress).
+using ConsoleLine = std::function<void(const std::string& line)>;
+CalibrateRun RunCalibrate(const Study& study, const std::filesystem::path& folder, const ConsoleLine& say = {});
 
 }  // namespace tdb::cli
 

@@ -34,6 +34,11 @@ const std::vector<std::string> kChannels = {"t",           "x",           "y",  
 const std::vector<std::string> kFeatures = {"first_axial_impact_time", "peak_axial_force",    "bounce_times",
                                             "ring_spinup_time",        "settled_whirl_speed", "settled_orbit_radius"};
 
+// "0 'ca02'" for a named drop, "0 (data/drop.csv)" otherwise: how messages name a drop
+std::string DropLabel(const CalibrateDrop& drop, std::size_t index) {
+  return drop.name.empty() ? fmt::format("{} ({})", index, drop.display_file) : fmt::format("{} '{}'", index, drop.name);
+}
+
 CalibrateDrop ReadDrop(const YamlNode& node, const std::filesystem::path& folder, const StudyParameters& base) {
   CheckKeys(node, {"file", "set", "columns", "duration", "name"}, {"file", "columns"});
   CalibrateDrop drop;
@@ -93,6 +98,15 @@ CalibrateDrop ReadDrop(const YamlNode& node, const std::filesystem::path& folder
     Fail(columns.where, columns.key + ".t", "is missing: the time column, e.g. t: {column: time, unit: s}");
   if (drop.channels.empty()) columns.Fail("maps no measured channel besides t");
   if (const YamlNode* duration = node.Find("duration")) drop.duration = Quantity(*duration, Dimension::kTime, Positive());
+  if (const YamlNode* name = node.Find("name")) {
+    drop.name = Text(*name);
+    if (drop.name.empty()) name->Fail("must not be empty: the drop's name in messages, summary.json and the report");
+  }
+  // the recording, and how far the drop is simulated: its explicit duration, else the recording's length (its
+  // last time sample), never a window of one of its series (which would cut the others of that drop)
+  const CsvTable table = ReadCsvTable(drop.display_file);  // messages name the path as the study gives it
+  drop.measured = BuildChannels(table, drop.time, drop.channels);
+  if (drop.duration <= 0) drop.duration = drop.measured.front().times.back();
   return drop;
 }
 
@@ -114,6 +128,11 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
   if (!drops.IsSequence() || drops.size() == 0)
     drops.Fail(fmt::format("expected a list of one or more drops, got {}", Describe(drops)));
   for (const YamlNode& drop : drops.children) definition->drops.push_back(ReadDrop(drop, folder, base));
+  for (std::size_t i = 0; i < definition->drops.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (!definition->drops[i].name.empty() && definition->drops[i].name == definition->drops[j].name)
+        drops.children[i].Get("name").Fail(fmt::format("'{}' names drops {} and {}: a drop's name must be unique",
+                                                      definition->drops[i].name, j, i));
 
   const YamlNode& parameters = section.Get("parameters");
   if (!parameters.IsSequence() || parameters.size() == 0)
@@ -166,7 +185,21 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
       drop->Fail(fmt::format("is the index of a drop, 0 to {}; got {}", definition->drops.size() - 1, index));
     return static_cast<std::size_t>(index);
   };
-  double latest_window = 0;  // the latest finite window end: how far the drops are simulated by default
+  // A window end must lie within the simulated length of every drop it reads (the drop's duration, by default
+  // its recording's length): beyond it the simulation has no samples, and clipping it silently would hide a typo.
+  auto check_window_end = [&](const YamlNode& until, double t_end, std::size_t drop_index) {
+    for (std::size_t d = 0; d < definition->drops.size(); ++d) {
+      if (drop_index != cal::kEveryDrop && d != drop_index) continue;
+      const CalibrateDrop& drop = definition->drops[d];
+      const double length = drop.duration;
+      if (t_end > length * (1 + 1e-9))
+        until.Fail(fmt::format("is {} ms, beyond drop {}, simulated for {} ms ({}); allowed: up to {} ms "
+                               "(or set drops[{}].duration)",
+                               FormatNumber(1e3 * t_end), DropLabel(drop, d), FormatNumber(1e3 * length),
+                               drops.children[d].Find("duration") ? "its duration" : "its recording's last sample",
+                               FormatNumber(1e3 * length), d));
+    }
+  };
   if (const YamlNode* series = section.Find("time_series")) {
     if (!series->IsSequence()) series->Fail(fmt::format("expected a list, got {}", Describe(*series)));
     for (const YamlNode& s : series->children) {
@@ -187,7 +220,7 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
       if (const YamlNode* until = s.Find("until")) {
         residual.t_end = Quantity(*until, Dimension::kTime, Positive());
         if (!(residual.t_end > residual.t_begin)) until->Fail("must be > from");
-        latest_window = std::max(latest_window, residual.t_end);
+        check_window_end(*until, residual.t_end, residual.drop);
       }
       if (const YamlNode* estimate = s.Find("estimate_offset")) residual.estimate_offset = Bool(*estimate);
       definition->time_series.push_back(residual);
@@ -213,7 +246,7 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
       if (const YamlNode* from = f.Find("from")) residual.t_begin = Quantity(*from, Dimension::kTime);
       if (const YamlNode* until = f.Find("until")) {
         residual.t_end = Quantity(*until, Dimension::kTime, Positive());
-        latest_window = std::max(latest_window, *residual.t_end);
+        check_window_end(*until, *residual.t_end, residual.drop);
       }
       if (const YamlNode* threshold = f.Find("contact_threshold"))
         residual.contact_threshold = Quantity(*threshold, Dimension::kForce);
@@ -244,13 +277,6 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
                  Range{0.0, false, 1e-2, false, "in [0, 1e-2] (0: the study's simulation.relative_tolerance)"});
   if (const YamlNode* n = section.Find("threads")) options.threads = static_cast<int>(Integer(*n, 0));
 
-  // the measured data, and how far each drop is simulated
-  for (CalibrateDrop& drop : definition->drops) {
-    const CsvTable table = ReadCsvTable(drop.display_file);  // messages name the path as the study gives it
-    drop.measured = BuildChannels(table, drop.time, drop.channels);
-    const double last = drop.measured.front().times.back();
-    if (drop.duration <= 0) drop.duration = latest_window > 0 ? std::min(latest_window, last) : last;
-  }
   std::string why;
   if (!BuildCalibrationProblem(*definition, base).IsValid(&why)) Fail(section.key_where, "calibrate", why);
   if (!options.IsValid(&why)) Fail(section.key_where, "calibrate", why);

@@ -6,7 +6,9 @@
 //       - file: data/drop.csv   # relative to the study file (the effective study writes it absolute)
 //         set: {tdb.axial_clearance: 0.2 mm}   # the scenario it was measured at (model keys)
 //         columns: {t: {column: time, unit: ms}, z: {column: z_um, unit: um, offset: 0 um}, ...}
-//         duration: 60 ms       # optional: simulated time (default: the latest window end / last sample)
+//         name: ca02            # optional: the drop's name in messages, summary.json, the report (unique)
+//         duration: 60 ms       # optional: simulated time (default: the recording's last sample); every
+//                               # window (until) must end within it
 //     parameters: [{key: contact.kappa, lower: 0.01 s/m, upper: 1 s/m, initial: 0.3 s/m, scale: linear|log}]
 //     time_series: [{channel: z, sigma: 1 um, from: 0 s, until: 60 ms, estimate_offset: true, drop: 0}]
 //     features: [{kind: first_axial_impact_time, sigma: 0.05 ms, drop: 0}]

@@ -324,7 +324,8 @@ calibrate:
         t: {column: time, unit: ms}          # the time column: strictly increasing, t = 0 at the release
         z: {column: z_um, unit: um, offset: 0 um}
         axial_force: {column: Fa_kN, unit: kN}
-      # duration: 60 ms                      # simulated time; default: the latest `until` below (or the last sample)
+      # name: ca02                           # optional: the drop's name in messages and the report (default: the file's)
+      # duration: 60 ms                      # simulated time; default: the recording's length (its last sample)
   parameters:                                # the fitted keys: any numeric model key, bounds in its units
     - {key: contact.kappa, lower: 0.01 s/m, upper: 1 s/m, initial: 0.3 s/m}
     - {key: tdb.support.axial_stiffness, lower: 1e8 N/m, upper: 1e10 N/m, initial: 3e9 N/m, scale: log}
@@ -345,6 +346,7 @@ std::string CalibrateSectionYaml(const CalibrateDefinition* definition) {
       "at `initial`.\ncalibrate:\n  drops:\n";
   for (const CalibrateDrop& drop : definition->drops) {
     out += "    - file: " + QuoteYaml(drop.file) + "\n";
+    if (!drop.name.empty()) out += "      name: " + QuoteYaml(drop.name) + "\n";
     if (!drop.set.empty()) {
       std::string set, readings;
       for (const auto& [key, value] : drop.set) {

@@ -189,4 +189,30 @@ std::string OptimizationProgress::DesignText(const std::vector<std::string>& key
   return text;
 }
 
+std::string CalibrationProgress::Add(const Iteration& iteration, double elapsed_s) {
+  ++count_;
+  // a rejected step's cost is that of a candidate the solver did not take: not a point of the fit
+  if (iteration.step_successful && (!has_best_ || iteration.cost < best_.cost)) {
+    best_ = iteration;
+    has_best_ = true;
+  }
+  latest_ = iteration;
+  pending_ = true;
+  if (count_ > 1 && elapsed_s - last_line_s_ < interval_s_) return std::string();
+  return Line(elapsed_s);
+}
+
+std::string CalibrationProgress::Finish(double elapsed_s) { return pending_ ? Line(elapsed_s) : std::string(); }
+
+std::string CalibrationProgress::Line(double elapsed_s) {
+  pending_ = false;
+  last_line_s_ = elapsed_s;
+  std::string line = fmt::format("tdb: fit iteration {}  {}  cost {:.4g}", latest_.iteration,
+                                 ProgressBar::Duration(elapsed_s), latest_.cost);
+  if (latest_.iteration > 0)
+    line += fmt::format("  step {:.3g} {}", latest_.step_norm, latest_.step_successful ? "accepted" : "rejected");
+  if (has_best_) line += fmt::format("  best {:.4g} at #{}", best_.cost, best_.iteration);
+  return line + fmt::format("  {} simulations\n", latest_.simulations);
+}
+
 }  // namespace tdb::cli

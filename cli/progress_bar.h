@@ -117,6 +117,38 @@ class OptimizationProgress {
   double last_line_s_ = 0;
 };
 
+// The console of a calibration (cli/calibrate_run.cc), in the style of OptimizationProgress: after a Ceres
+// iteration a line when `interval_s` has passed since the last one (and at the first), e.g.
+//   tdb: fit iteration 4  12.3 s  cost 5.12e+04  step 0.083 accepted  best 5.12e+04 at #4  39 simulations
+// cost: 1/2 sum rho(r^2) of the step tried; step: its norm in fitted coordinates; best: the lowest cost of an
+// accepted step (or the initial point). Pure text: the caller prints it.
+class CalibrationProgress {
+ public:
+  struct Iteration {
+    int iteration = 0;  // 0: the initial point
+    double cost = 0;
+    double step_norm = 0;
+    bool step_successful = true;
+    long simulations = 0;
+  };
+  explicit CalibrationProgress(double interval_s = 1.0) : interval_s_(interval_s) {}
+
+  // The line to print for one more iteration, `elapsed_s` after the start, or "" when none is due.
+  std::string Add(const Iteration& iteration, double elapsed_s);
+  // The last line, when iterations came since the last line; "" otherwise.
+  std::string Finish(double elapsed_s);
+
+ private:
+  std::string Line(double elapsed_s);
+
+  double interval_s_;
+  int count_ = 0;
+  bool has_best_ = false;
+  Iteration best_, latest_;
+  bool pending_ = false;
+  double last_line_s_ = 0;
+};
+
 }  // namespace tdb::cli
 
 #endif  // TDB_CLI_PROGRESS_BAR_H_

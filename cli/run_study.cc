@@ -92,7 +92,7 @@ RunOutcome RunCalibrateStudy(const Study& study, const std::filesystem::path& fo
   if (options.say)
     options.say(fmt::format("tdb: fitting {} parameter(s) to {} drop(s)...\n", study.calibrate->parameters.size(),
                             study.calibrate->drops.size()));
-  const CalibrateRun run = RunCalibrate(study, folder);
+  const CalibrateRun run = RunCalibrate(study, folder, options.say);
   const cal::CalibrationResult& result = run.result;
   RunOutcome outcome;
   outcome.verdict = study::WorstState(run.verdicts);

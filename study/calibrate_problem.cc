@@ -22,7 +22,7 @@ calibration::CalibrationProblem BuildCalibrationProblem(const CalibrateDefinitio
   problem.model = base.model;
   for (const CalibrateDrop& drop : definition.drops) {
     calibration::MeasuredDrop measured;
-    measured.name = std::filesystem::path(drop.file).filename().string();
+    measured.name = drop.name.empty() ? std::filesystem::path(drop.file).filename().string() : drop.name;
     measured.channels = drop.measured;
     measured.options = base.options;
     measured.options.duration = drop.duration;

@@ -153,6 +153,7 @@ struct ColumnMap {
 struct CalibrateDrop {
   std::string file;          // absolute path of the recording
   std::string display_file;  // the path as the study gives it, joined to the study's folder (for messages)
+  std::string name;          // drops[].name: in messages, summary.json and the report; empty: the file's name
   Overrides set;             // scenario: model key -> SI value
   ColumnMap time;
   std::vector<ColumnMap> channels;

@@ -50,8 +50,8 @@ std::string Study(const std::string& columns = "{t: {column: time, unit: s}, z: 
          "    - {key: contact.kappa, lower: 0.01 s/m, upper: 1 s/m, initial: 0.2 s/m}\n"
          "    - {key: tdb.support.axial_stiffness, lower: 1e8 N/m, upper: 1e10 N/m, initial: 2e9 N/m, scale: log}\n"
          "  time_series:\n"
-         "    - {channel: z, sigma: 1 um, until: 40 ms}\n"
-         "    - {channel: axial_force, sigma: 200 N, until: 40 ms}\n"
+         "    - {channel: z, sigma: 1 um}\n"
+         "    - {channel: axial_force, sigma: 200 N}\n"
          "  max_iterations: 30\n";
 }
 
