@@ -575,8 +575,10 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
 std::string MultiplicativeInterval(double value, double log_standard_error, const std::string& unit) {
   if (!std::isfinite(log_standard_error)) return "× / ÷ ? (95 %: not determined)";
   const double factor = std::exp(1.96 * log_standard_error);  // the 95 % band of a Gaussian ln(value)
-  return "× / ÷ " + Num(factor, 3) + " (95 %: " + Num(value / factor, 3) + " … " + Num(value * factor, 3) +
-         (unit.empty() ? "" : " " + unit) + ")";
+  // two significant digits of factor - 1 (at least three of the factor): "× / ÷ 1.0021", not "× / ÷ 1"
+  const int digits = factor > 1 ? std::max(3, 2 - static_cast<int>(std::floor(std::log10(factor - 1)))) : 3;
+  return "× / ÷ " + Num(factor, digits) + " (95 %: " + Num(value / factor, digits) + " … " +
+         Num(value * factor, digits) + (unit.empty() ? "" : " " + unit) + ")";
 }
 
 std::string CalibrationResult::BriefReport() const {

@@ -36,7 +36,8 @@ const std::vector<std::string> kFeatures = {"first_axial_impact_time", "peak_axi
 
 // "0 'ca02'" for a named drop, "0 (data/drop.csv)" otherwise: how messages name a drop
 std::string DropLabel(const CalibrateDrop& drop, std::size_t index) {
-  return drop.name.empty() ? fmt::format("{} ({})", index, drop.display_file) : fmt::format("{} '{}'", index, drop.name);
+  return drop.name.empty() ? fmt::format("{} ({})", index, drop.display_file)
+                           : fmt::format("{} '{}'", index, drop.name);
 }
 
 CalibrateDrop ReadDrop(const YamlNode& node, const std::filesystem::path& folder, const StudyParameters& base) {
@@ -187,10 +188,15 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
   };
   // A window end must lie within the simulated length of every drop it reads (the drop's duration, by default
   // its recording's length): beyond it the simulation has no samples, and clipping it silently would hide a typo.
-  auto check_window_end = [&](const YamlNode& until, double t_end, std::size_t drop_index) {
+  // `channel`: a time series' (a drop that does not record it is not read); "" for a feature
+  auto check_window_end = [&](const YamlNode& until, double t_end, std::size_t drop_index,
+                              const std::string& channel) {
     for (std::size_t d = 0; d < definition->drops.size(); ++d) {
       if (drop_index != cal::kEveryDrop && d != drop_index) continue;
       const CalibrateDrop& drop = definition->drops[d];
+      if (!channel.empty() && std::none_of(drop.channels.begin(), drop.channels.end(),
+                                           [&](const ColumnMap& map) { return map.channel == channel; }))
+        continue;
       const double length = drop.duration;
       if (t_end > length * (1 + 1e-9))
         until.Fail(fmt::format("is {} ms, beyond drop {}, simulated for {} ms ({}); allowed: up to {} ms "
@@ -220,7 +226,7 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
       if (const YamlNode* until = s.Find("until")) {
         residual.t_end = Quantity(*until, Dimension::kTime, Positive());
         if (!(residual.t_end > residual.t_begin)) until->Fail("must be > from");
-        check_window_end(*until, residual.t_end, residual.drop);
+        check_window_end(*until, residual.t_end, residual.drop, residual.channel);
       }
       if (const YamlNode* estimate = s.Find("estimate_offset")) residual.estimate_offset = Bool(*estimate);
       definition->time_series.push_back(residual);
@@ -246,7 +252,7 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
       if (const YamlNode* from = f.Find("from")) residual.t_begin = Quantity(*from, Dimension::kTime);
       if (const YamlNode* until = f.Find("until")) {
         residual.t_end = Quantity(*until, Dimension::kTime, Positive());
-        check_window_end(*until, *residual.t_end, residual.drop);
+        check_window_end(*until, *residual.t_end, residual.drop, "");
       }
       if (const YamlNode* threshold = f.Find("contact_threshold"))
         residual.contact_threshold = Quantity(*threshold, Dimension::kForce);
