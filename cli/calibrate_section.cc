@@ -103,11 +103,6 @@ CalibrateDrop ReadDrop(const YamlNode& node, const std::filesystem::path& folder
     drop.name = Text(*name);
     if (drop.name.empty()) name->Fail("must not be empty: the drop's name in messages, summary.json and the report");
   }
-  // the recording, and how far the drop is simulated: its explicit duration, else the recording's length (its
-  // last time sample), never a window of one of its series (which would cut the others of that drop)
-  const CsvTable table = ReadCsvTable(drop.display_file);  // messages name the path as the study gives it
-  drop.measured = BuildChannels(table, drop.time, drop.channels);
-  if (drop.duration <= 0) drop.duration = drop.measured.front().times.back();
   return drop;
 }
 
@@ -189,6 +184,14 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
   // A window end must lie within the simulated length of every drop it reads (the drop's duration, by default
   // its recording's length): beyond it the simulation has no samples, and clipping it silently would hide a typo.
   // `channel`: a time series' (a drop that does not record it is not read); "" for a feature
+  // (checked once the recordings are read, below: the section's own mistakes are reported first)
+  struct WindowEnd {
+    const YamlNode* until;
+    double t_end;
+    std::size_t drop;
+    std::string channel;
+  };
+  std::vector<WindowEnd> window_ends;
   auto check_window_end = [&](const YamlNode& until, double t_end, std::size_t drop_index,
                               const std::string& channel) {
     for (std::size_t d = 0; d < definition->drops.size(); ++d) {
@@ -226,7 +229,7 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
       if (const YamlNode* until = s.Find("until")) {
         residual.t_end = Quantity(*until, Dimension::kTime, Positive());
         if (!(residual.t_end > residual.t_begin)) until->Fail("must be > from");
-        check_window_end(*until, residual.t_end, residual.drop, residual.channel);
+        window_ends.push_back({until, residual.t_end, residual.drop, residual.channel});
       }
       if (const YamlNode* estimate = s.Find("estimate_offset")) residual.estimate_offset = Bool(*estimate);
       definition->time_series.push_back(residual);
@@ -252,7 +255,7 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
       if (const YamlNode* from = f.Find("from")) residual.t_begin = Quantity(*from, Dimension::kTime);
       if (const YamlNode* until = f.Find("until")) {
         residual.t_end = Quantity(*until, Dimension::kTime, Positive());
-        check_window_end(*until, *residual.t_end, residual.drop, "");
+        window_ends.push_back({until, *residual.t_end, residual.drop, ""});
       }
       if (const YamlNode* threshold = f.Find("contact_threshold"))
         residual.contact_threshold = Quantity(*threshold, Dimension::kForce);
@@ -283,6 +286,14 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
                  Range{0.0, false, 1e-2, false, "in [0, 1e-2] (0: the study's simulation.relative_tolerance)"});
   if (const YamlNode* n = section.Find("threads")) options.threads = static_cast<int>(Integer(*n, 0));
 
+  // the recordings, and how far each drop is simulated: its explicit duration, else the recording's length (its
+  // last time sample), never a window of one of its series (which would cut the others of that drop)
+  for (CalibrateDrop& drop : definition->drops) {
+    const CsvTable table = ReadCsvTable(drop.display_file);  // messages name the path as the study gives it
+    drop.measured = BuildChannels(table, drop.time, drop.channels);
+    if (drop.duration <= 0) drop.duration = drop.measured.front().times.back();
+  }
+  for (const WindowEnd& end : window_ends) check_window_end(*end.until, end.t_end, end.drop, end.channel);
   std::string why;
   if (!BuildCalibrationProblem(*definition, base).IsValid(&why)) Fail(section.key_where, "calibrate", why);
   if (!options.IsValid(&why)) Fail(section.key_where, "calibrate", why);
