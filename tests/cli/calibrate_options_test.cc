@@ -130,7 +130,9 @@ TEST_F(CalibrateOptions, AStoppedFitIsNotCalledIdentifiableAndTheConsoleAgreesWi
       EXPECT_NE(state, "pass");
       EXPECT_THAT(value, ::testing::StartsWith("no"));
     }
-    if (v["name"] == "fit") EXPECT_EQ(state, "review");
+    if (v["name"] == "fit") {
+      EXPECT_EQ(state, "review");
+    }
   }
 
   // the log-scaled stiffness: value, unit, × / ÷ the 95 % factor (exp(1.96 SE(ln k))) and its band
