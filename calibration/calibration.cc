@@ -18,6 +18,7 @@
 
 #include "calibration/fit_evaluation.h"
 #include "calibration/fit_setup.h"
+#include "calibration/profile.h"
 #include "core/simulation.h"
 
 namespace tdb::calibration {
@@ -466,6 +467,9 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
   result.identifiable = std::all_of(result.estimates.begin(), result.estimates.end(),
                                     [](const ParameterEstimate& e) { return e.identifiable; }) &&
                         !rank_deficient;
+  // profile likelihood: the intervals where the cost is not quadratic, and the parameters the data do not bound
+  if (options.profile_points > 0)
+    internal::ProfileParameters(problem, setup, options, evaluator, u, summary.final_cost, s2, &result);
 
   // residual RMS per term, feature comparisons and traces
   for (const SeriesTerm& term : setup.series) {
@@ -596,6 +600,7 @@ std::string CalibrationResult::BriefReport() const {
                Num(correlation(a, b), 3);
     }
   if (!pairs.empty()) out << "correlation: " << pairs << "\n";
+  out << profile.BriefReport();
   out << "identifiable: " << (identifiable ? "yes" : "NO") << "\n";
   for (const auto& warning : warnings) out << "warning: " << warning << "\n";
   for (const auto& note : notes) out << "note: " << note << "\n";

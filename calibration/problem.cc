@@ -52,6 +52,10 @@ bool CalibrationOptions::IsValid(std::string* why) const {
     out << "correlation_limit " << correlation_limit << " must be in (0, 1)";
   else if (!(max_relative_standard_error > 0))
     out << "max_relative_standard_error " << max_relative_standard_error << " must be > 0";
+  else if (profile_points < 0 || profile_points > 50)
+    out << "profile_points " << profile_points << " must be in [0, 50] (0 = no profiles)";
+  else if (profile_max_iterations < 1)
+    out << "profile_max_iterations " << profile_max_iterations << " must be >= 1";
   if (out.tellp() == 0) return true;
   if (why) *why = out.str();
   return false;

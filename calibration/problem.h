@@ -127,6 +127,11 @@ struct CalibrationOptions {
   // [-] > 0; a parameter whose relative standard error (of ln(value) when log-scaled, else SE / |value|)
   // exceeds it is reported as not identifiable: the data cannot tell it from zero or a factor e
   double max_relative_standard_error = 1.0;
+  // [-] >= 0; profile likelihood (profile.h): points per side of each parameter's profile, 0 = no profiles.
+  // Each point is a re-optimization of the other parameters (a few iterations of 2 p + 1 simulations per drop),
+  // so 6 points cost about as much as the fit once per parameter and side; the library's default is off.
+  int profile_points = 0;
+  int profile_max_iterations = 10;  // [-] >= 1; Ceres iterations per profile point (warm-started)
   bool IsValid(std::string* why) const;
 };
 

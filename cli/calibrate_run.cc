@@ -19,6 +19,50 @@ namespace {
 
 namespace cal = tdb::calibration;
 
+// summary.json "calibrate"."profile": per parameter its profile points, the 95 % interval and its kind,
+// identifiability with the range the data allow, and the covariance interval beside it (calibration/profile.h).
+nlohmann::ordered_json ProfileJson(const cal::ProfileLikelihood& profile) {
+  nlohmann::ordered_json out;
+  out["computed"] = profile.computed;
+  if (!profile.computed) return out;
+  out["threshold_delta_chi2"] = JsonNumber(profile.threshold);
+  out["variance_scale"] = JsonNumber(profile.variance_scale);
+  out["scaled_by_residual_variance"] = profile.scaled_by_residual_variance;
+  out["points_per_side"] = profile.points_per_side;
+  out["simulations"] = profile.simulations;
+  out["wall_time_s"] = JsonNumber(profile.wall_time_s);
+  out["parameters"] = nlohmann::ordered_json::array();
+  for (const cal::ParameterProfile& pr : profile.parameters) {
+    nlohmann::ordered_json points = nlohmann::ordered_json::array();
+    for (const cal::ProfilePoint& point : pr.points)
+      points.push_back({{"value", JsonNumber(point.value)},
+                        {"delta_chi2", JsonNumber(point.delta_chi2)},
+                        {"ok", point.ok},
+                        {"refinement", point.refinement}});
+    const std::string verdict =
+        pr.identifiable ? "identifiable" : "not identifiable from these data";
+    out["parameters"].push_back({{"key", pr.name},
+                                 {"unit", pr.unit},
+                                 {"log_scale", pr.log_scale},
+                                 {"estimate", JsonNumber(pr.estimate)},
+                                 {"bounds", {JsonNumber(pr.lower_bound), JsonNumber(pr.upper_bound)}},
+                                 {"interval", {JsonNumber(pr.lower), JsonNumber(pr.upper)}},
+                                 {"interval_kind", cal::ProfileIntervalKindName(pr.kind)},
+                                 {"lower_crossed", pr.lower_crossed},
+                                 {"upper_crossed", pr.upper_crossed},
+                                 {"identifiable", pr.identifiable},
+                                 {"verdict", verdict},
+                                 {"range_allowed", {JsonNumber(pr.lower), JsonNumber(pr.upper)}},
+                                 {"covariance_interval", {JsonNumber(pr.covariance_lower), JsonNumber(pr.covariance_upper)}},
+                                 {"agrees_with_covariance", pr.agrees},
+                                 {"disagreement", pr.disagreement},
+                                 {"lowest_delta_chi2", JsonNumber(pr.lowest_delta_chi2)},
+                                 {"failed_points", pr.failed_points},
+                                 {"points", points}});
+  }
+  return out;
+}
+
 std::string SummaryJson(const Study& study, const cal::CalibrationResult& result,
                         const std::vector<study::Verdict>& verdicts) {
   nlohmann::ordered_json summary;
@@ -97,6 +141,7 @@ std::string SummaryJson(const Study& study, const cal::CalibrationResult& result
                             {"step_successful", h.step_successful},
                             {"wall_time_s", JsonNumber(h.wall_time_s)},
                             {"simulations", h.simulations}});
+  c["profile"] = ProfileJson(result.profile);
   c["simulations"] = result.simulations;
   c["failed_simulations"] = result.failed_simulations;
   c["last_failure"] = result.last_failure;

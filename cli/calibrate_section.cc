@@ -96,11 +96,33 @@ CalibrateDrop ReadDrop(const YamlNode& node, const std::filesystem::path& folder
   return drop;
 }
 
+// calibrate.profile: false (no profiles), true (the defaults) or {points_per_side, max_iterations}. On by
+// default in a study: its intervals are the ones to trust where the covariance's are not (calibration/profile.h).
+constexpr int kDefaultProfilePoints = 6;
+void ParseProfileKeys(const YamlNode& section, cal::CalibrationOptions* options) {
+  options->profile_points = kDefaultProfilePoints;
+  const YamlNode* profile = section.Find("profile");
+  if (!profile) return;
+  if (!profile->IsMap()) {
+    const std::optional<bool> on = profile->IsScalar() ? ParseBool(profile->text) : std::nullopt;
+    if (!on)
+      profile->Fail(fmt::format("expected true, false or {{points_per_side: N, max_iterations: M}}, got {}",
+                                Describe(*profile)));
+    if (!*on) options->profile_points = 0;
+    return;
+  }
+  CheckKeys(*profile, {"points_per_side", "max_iterations"}, {});
+  if (const YamlNode* n = profile->Find("points_per_side")) options->profile_points = static_cast<int>(Integer(*n, 1, 50));
+  if (const YamlNode* n = profile->Find("max_iterations"))
+    options->profile_max_iterations = static_cast<int>(Integer(*n, 1, 1000));
+}
+
 }  // namespace
 
 const std::vector<std::string>& CalibrateSectionKeys() {
   static const std::vector<std::string> keys = {"drops",    "parameters",     "time_series",        "features",
-                                                "loss",     "max_iterations", "relative_tolerance", "threads"};
+                                                "loss",     "max_iterations", "relative_tolerance", "threads",
+                                                "profile"};
   return keys;
 }
 
@@ -243,6 +265,7 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
         Quantity(*n, Dimension::kDimensionless,
                  Range{0.0, false, 1e-2, false, "in [0, 1e-2] (0: the study's simulation.relative_tolerance)"});
   if (const YamlNode* n = section.Find("threads")) options.threads = static_cast<int>(Integer(*n, 0));
+  ParseProfileKeys(section, &options);
 
   // the measured data, and how far each drop is simulated
   for (CalibrateDrop& drop : definition->drops) {

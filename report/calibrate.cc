@@ -530,6 +530,104 @@ std::string CostPlot(const Json& c) {
                     "set logscale y\nset format y '%.0e'" + tics, kPlotWidthPx, kPlotHeightPx});
 }
 
+// Profile likelihood (calibration/profile.h): per parameter delta chi^2 against the value held, the threshold
+// line and the estimate; the table of the profile intervals beside the covariance ones. Empty when the run
+// computed no profiles.
+std::string ProfileIntervalText(double low, double high) {
+  const double width = high - low, size = std::max(std::abs(low), std::abs(high));
+  const int digits = width > 0 && std::isfinite(width) ? std::clamp(3 + static_cast<int>(std::ceil(std::log10(size / width))), 3, 9) : 4;
+  auto shown = [&](double v) { return std::isfinite(v) ? fmt::format("{:.{}g}", v, digits) : std::string(v < 0 ? "−∞" : "∞"); };
+  return shown(low) + " … " + shown(high);
+}
+
+std::string ProfilePlot(const Json& pr, double threshold) {
+  const std::string key = pr.value("key", std::string("?")), unit = pr.value("unit", std::string());
+  const double estimate = NumberOr(pr, "estimate");
+  std::vector<double> xs, ys, xr, yr;
+  for (const Json& point : pr.value("points", Json::array())) {
+    if (!point.value("ok", false)) continue;
+    const double x = NumberOr(point, "value"), y = NumberOr(point, "delta_chi2");
+    if (!std::isfinite(x) || !std::isfinite(y)) continue;
+    (point.value("refinement", false) ? xr : xs).push_back(x);
+    (point.value("refinement", false) ? yr : ys).push_back(y);
+  }
+  std::vector<double> all = xs;
+  all.insert(all.end(), xr.begin(), xr.end());
+  if (all.empty()) return "";
+  const double lo = *std::min_element(all.begin(), all.end()), hi = *std::max_element(all.begin(), all.end());
+  // a profile over more than a factor 3 on a log axis; a narrow one as % from the estimate (1.0001e9 tics do
+  // not read)
+  const bool log_axis = lo > 0 && hi / lo > 3;
+  auto x_of = [&](double v) { return log_axis ? v : 100 * (v / estimate - 1); };
+  // the grid joined in value order (refinements included), the refinements marked
+  std::vector<std::pair<double, double>> line;
+  for (std::size_t i = 0; i < xs.size(); ++i) line.push_back({xs[i], ys[i]});
+  for (std::size_t i = 0; i < xr.size(); ++i) line.push_back({xr[i], yr[i]});
+  std::sort(line.begin(), line.end());
+  PlotSeries profile, refined, level, at;
+  profile.columns.resize(2), refined.columns.resize(2), level.columns.resize(2), at.columns.resize(2);
+  double y_max = threshold;
+  for (const auto& [x, y] : line) {
+    profile.columns[0].push_back(x_of(x)), profile.columns[1].push_back(y);
+    y_max = std::max(y_max, y);
+  }
+  for (std::size_t i = 0; i < xr.size(); ++i) refined.columns[0].push_back(x_of(xr[i])), refined.columns[1].push_back(yr[i]);
+  y_max = std::min(y_max, 4 * threshold);  // far points would flatten the part that matters
+  level.columns[0] = {x_of(lo), x_of(hi)}, level.columns[1] = {threshold, threshold};
+  at.columns[0] = {x_of(estimate), x_of(estimate)}, at.columns[1] = {0, 1.1 * y_max};
+  profile.style = "linespoints lw 1.5 pt 7 ps 0.6 lc rgb '#1f77b4'";
+  profile.title = "profile (others re-fitted)";
+  refined.style = "points pt 6 ps 1.2 lc rgb '#1f77b4'";
+  refined.title = "crossing refinement";
+  if (refined.columns[0].empty()) refined.columns.clear();
+  level.style = "lines lw 1.5 dt 2 lc rgb '#d62728'";
+  level.title = fmt::format("95 % threshold Δχ² = {}", Number(threshold));
+  at.style = "lines lw 1 dt 3 lc rgb '#555555'";
+  at.title = "estimate";
+  const std::string x_label = log_axis ? fmt::format("{} [{}]", key, unit) : fmt::format("{} − estimate [% of {}]", key, Number(estimate));
+  std::string extra = fmt::format("set yrange [{}:{}]", std::min(0.0, *std::min_element(profile.columns[1].begin(), profile.columns[1].end())), 1.1 * y_max);
+  if (log_axis) extra += "\nset logscale x\nset format x '%.0e'";
+  return RenderSvg({"profile of " + key, x_label, "Δχ² [-]", {profile, refined, level, at}, extra, kPlotWidthPx, kPlotHeightPx});
+}
+
+std::string ProfileHtml(const Json& profile, std::vector<std::string>* svgs) {
+  if (!profile.value("computed", false)) return "";
+  const double threshold = NumberOr(profile, "threshold_delta_chi2");
+  std::string html = fmt::format(
+      "<p>Each parameter held at a grid of values out to its bounds, the others and the sensor offsets re-fitted "
+      "at each: the 95 % interval is where Δχ² = 2 Δcost / s² reaches {} ({}; {} points per side, {} simulations, "
+      "{} s). A profile that stays below the threshold up to a bound is a parameter <b>not identifiable from these "
+      "data</b>: the data allow the whole range shown. The covariance interval (±1.96 SE) is beside it; they "
+      "disagree when its half-width on a side is under half or over twice the profile's.</p>\n",
+      Number(threshold),
+      profile.value("scaled_by_residual_variance", false)
+          ? fmt::format("cost differences divided by the residual variance s² = {}, as the standard errors are", Number(profile.value("variance_scale", Json())))
+          : std::string("the sigmas as given: no residual degrees of freedom"),
+      profile.value("points_per_side", 0), profile.value("simulations", 0), Number(profile.value("wall_time_s", Json())));
+  html += "<table><tr><th>parameter</th><th>unit</th><th>estimate</th><th>profile 95 % interval</th><th>kind</th>"
+          "<th>identifiability</th><th>covariance 95 % interval</th><th>agreement</th></tr>\n";
+  for (const Json& pr : profile.value("parameters", Json::array())) {
+    const Json interval = pr.value("interval", Json::array()), covariance = pr.value("covariance_interval", Json::array());
+    auto end = [](const Json& pair, std::size_t i) {
+      return pair.is_array() && pair.size() > i && pair[i].is_number() ? pair[i].get<double>() : (i ? 1.0 : -1.0) * INFINITY;
+    };
+    const bool identifiable = pr.value("identifiable", true), agrees = pr.value("agrees_with_covariance", true);
+    html += fmt::format(
+        "<tr><td>{}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\"><b>{}</b></td><td>{}</td><td class=\"{}\">{}</td>"
+        "<td class=\"num\">{}</td><td class=\"{}\">{}</td></tr>\n",
+        Escape(pr.value("key", std::string("?"))), Escape(pr.value("unit", std::string())), Number(pr.value("estimate", Json())),
+        ProfileIntervalText(end(interval, 0), end(interval, 1)), Escape(pr.value("interval_kind", std::string())),
+        identifiable ? "note" : "review",
+        identifiable ? std::string("identifiable")
+                     : "not identifiable from these data: the data allow " + ProfileIntervalText(end(interval, 0), end(interval, 1)),
+        ProfileIntervalText(end(covariance, 0), end(covariance, 1)), agrees ? "note" : "review",
+        agrees ? std::string("agrees") : "disagrees: " + Escape(pr.value("disagreement", std::string())));
+    const std::string svg = ProfilePlot(pr, threshold);
+    if (!svg.empty()) svgs->push_back(svg);
+  }
+  return html + "</table>\n" + PlotsHtml(*svgs);
+}
+
 }  // namespace
 
 KindReport CalibrateReport(const fs::path& folder, const Study& study, const Json& summary) {
@@ -559,6 +657,7 @@ KindReport CalibrateReport(const fs::path& folder, const Study& study, const Jso
     body += "<p>The calibrated model: <code>calibrated.yaml</code> in this folder, a simulate study with the fitted "
             "values (<code>tdb run calibrated.yaml</code>).</p>\n";
 
+  std::vector<std::string> profile_svgs;
   if (have_result) {
     body += "<h2>Estimates</h2>\n<p>Standard errors from the Ceres covariance scaled by s²; the 95 % interval is "
             "±1.96 SE, multiplicative (× / ÷ exp(1.96 SE of ln)) for a log-scaled key. They assume independent Gaussian "
@@ -566,6 +665,8 @@ KindReport CalibrateReport(const fs::path& folder, const Study& study, const Jso
             EstimatesHtml(c, definition) + OffsetsHtml(c);
     body += "<h2>Correlation matrix</h2>\n" + CorrelationHtml(c);
     body += "<h2>Identifiability</h2>\n" + IdentifiabilityHtml(c);
+    const std::string profile_html = ProfileHtml(c.value("profile", Json::object()), &profile_svgs);
+    if (!profile_html.empty()) body += "<h2>Profile likelihood</h2>\n" + profile_html;
   }
 
   std::vector<std::string> trace_svgs, residual_svgs;
@@ -601,7 +702,7 @@ KindReport CalibrateReport(const fs::path& folder, const Study& study, const Jso
     body += "<h2>Fit statistics</h2>\n" + FitStatisticsHtml(c, definition) + "<div style=\"max-width:660px\">" +
             PlotsHtml(cost_svgs) + "</div>\n";
   }
-  report.plots = static_cast<int>(trace_svgs.size() + residual_svgs.size() + cost_svgs.size());
+  report.plots = static_cast<int>(trace_svgs.size() + residual_svgs.size() + cost_svgs.size() + profile_svgs.size());
 
   if (definition) body += "<h2>What the study fits</h2>\n" + ProblemHtml(*definition);
   body += "<h2>Inputs</h2>\n<p>The base model: every key of the effective study, in SI and in engineering units. The fit replaces the fitted keys "
