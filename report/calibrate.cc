@@ -533,9 +533,18 @@ std::string CostPlot(const Json& c) {
 // Profile likelihood (calibration/profile.h): per parameter delta chi^2 against the value held, the threshold
 // line and the estimate; the table of the profile intervals beside the covariance ones. Empty when the run
 // computed no profiles.
-std::string ProfileIntervalText(double low, double high) {
+// Significant digits that tell the ends of [low, high] apart (a 0.03 % interval of 1e9 is not "1e+09 … 1e+09").
+int ProfileDigits(double low, double high) {
   const double width = high - low, size = std::max(std::abs(low), std::abs(high));
-  const int digits = width > 0 && std::isfinite(width) ? std::clamp(3 + static_cast<int>(std::ceil(std::log10(size / width))), 3, 9) : 4;
+  return width > 0 && std::isfinite(width) ? std::clamp(3 + static_cast<int>(std::ceil(std::log10(size / width))), 3, 9) : 4;
+}
+
+std::string ProfileValueText(double value, double low, double high) {
+  return fmt::format("{:.{}g}", value, ProfileDigits(low, high));
+}
+
+std::string ProfileIntervalText(double low, double high) {
+  const int digits = ProfileDigits(low, high);
   auto shown = [&](double v) { return std::isfinite(v) ? fmt::format("{:.{}g}", v, digits) : std::string(v < 0 ? "−∞" : "∞"); };
   return shown(low) + " … " + shown(high);
 }
@@ -573,7 +582,13 @@ std::string ProfilePlot(const Json& pr, double threshold) {
   }
   for (std::size_t i = 0; i < xr.size(); ++i) refined.columns[0].push_back(x_of(xr[i])), refined.columns[1].push_back(yr[i]);
   y_max = std::min(y_max, 4 * threshold);  // far points would flatten the part that matters
-  level.columns[0] = {x_of(lo), x_of(hi)}, level.columns[1] = {threshold, threshold};
+  // x over the points inside the y range (the outer neighbours leave the frame), with a margin
+  double x_lo = x_of(estimate), x_hi = x_lo;
+  for (const auto& [x, y] : line)
+    if (y <= 1.1 * y_max) x_lo = std::min(x_lo, x_of(x)), x_hi = std::max(x_hi, x_of(x));
+  const double margin = log_axis ? 0 : 0.1 * (x_hi - x_lo);
+  x_lo -= margin, x_hi += margin;
+  level.columns[0] = {x_lo, x_hi}, level.columns[1] = {threshold, threshold};
   at.columns[0] = {x_of(estimate), x_of(estimate)}, at.columns[1] = {0, 1.1 * y_max};
   profile.style = "linespoints lw 1.5 pt 7 ps 0.6 lc rgb '#1f77b4'";
   profile.title = "profile (others re-fitted)";
@@ -586,7 +601,15 @@ std::string ProfilePlot(const Json& pr, double threshold) {
   at.title = "estimate";
   const std::string x_label = log_axis ? fmt::format("{} [{}]", key, unit) : fmt::format("{} − estimate [% of {}]", key, Number(estimate));
   std::string extra = fmt::format("set yrange [{}:{}]", std::min(0.0, *std::min_element(profile.columns[1].begin(), profile.columns[1].end())), 1.1 * y_max);
-  if (log_axis) extra += "\nset logscale x\nset format x '%.0e'";
+  if (x_hi > x_lo) extra += fmt::format("\nset xrange [{}:{}]", x_lo, x_hi);
+  if (log_axis) {
+    extra += "\nset logscale x\nset format x '%.0e'";
+  } else if (x_hi > x_lo) {
+    // about five tics at a 1-2-5 step: gnuplot's own crowd a narrow range (-0.06-0.05-0.04...)
+    const double raw = (x_hi - x_lo) / 5, decade = std::pow(10.0, std::floor(std::log10(raw)));
+    const double step = raw / decade < 2 ? 2 * decade : raw / decade < 5 ? 5 * decade : 10 * decade;
+    extra += fmt::format("\nset xtics {}\nset format x '%g'", step);
+  }
   return RenderSvg({"profile of " + key, x_label, "Δχ² [-]", {profile, refined, level, at}, extra, kPlotWidthPx, kPlotHeightPx});
 }
 
@@ -615,7 +638,8 @@ std::string ProfileHtml(const Json& profile, std::vector<std::string>* svgs) {
     html += fmt::format(
         "<tr><td>{}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\"><b>{}</b></td><td>{}</td><td class=\"{}\">{}</td>"
         "<td class=\"num\">{}</td><td class=\"{}\">{}</td></tr>\n",
-        Escape(pr.value("key", std::string("?"))), Escape(pr.value("unit", std::string())), Number(pr.value("estimate", Json())),
+        Escape(pr.value("key", std::string("?"))), Escape(pr.value("unit", std::string())),
+        ProfileValueText(NumberOr(pr, "estimate"), end(interval, 0), end(interval, 1)),
         ProfileIntervalText(end(interval, 0), end(interval, 1)), Escape(pr.value("interval_kind", std::string())),
         identifiable ? "note" : "review",
         identifiable ? std::string("identifiable")

@@ -50,6 +50,19 @@ inline FittedParameter SupportAxialStiffness(double initial) {
   return p;
 }
 
+// The ball set's radial damping: an axial bounce before radial contact barely excites it (identifiability_test.cc)
+inline FittedParameter BallRadialDamping() {
+  FittedParameter p;
+  p.name = "tdb.balls.radial_damping";
+  p.unit = "N*s/m";
+  p.apply = [](ModelParameters* m, double v) { m->tdb.balls.radial_damping = v; };
+  p.initial = 3e3;
+  p.lower = 1.0;
+  p.upper = 1e7;
+  p.log_scale = true;
+  return p;
+}
+
 // A synthetic drop at axial clearance c_a from the default (true) model, sampled on z and axial_force.
 inline MeasuredDrop SyntheticAxialDrop(double axial_clearance, std::uint32_t seed, double duration = kDuration,
                                        double bias_z = 0.0, double bias_force = 0.0) {

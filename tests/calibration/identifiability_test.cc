@@ -24,14 +24,7 @@ bool AnyWarningMentions(const CalibrationResult& result, const std::string& text
 TEST(Identifiability, BallRadialDampingIsNotSeenByAxialData) {
   CalibrationProblem problem;
   problem.drops = {SyntheticAxialDrop(0.3e-3, 21, 0.03)};
-  FittedParameter damping;
-  damping.name = "tdb.balls.radial_damping";
-  damping.unit = "N*s/m";
-  damping.apply = [](ModelParameters* m, double v) { m->tdb.balls.radial_damping = v; };
-  damping.initial = 3e3;
-  damping.lower = 1.0;
-  damping.upper = 1e7;
-  damping.log_scale = true;
+  const FittedParameter damping = BallRadialDamping();
   problem.parameters = {SupportAxialStiffness(1.2e9), damping};
   AddAxialResiduals(&problem);
   const CalibrationResult result = Calibrate(problem);
