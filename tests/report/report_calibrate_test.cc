@@ -1,5 +1,5 @@
 // The design-review report of a calibrate run, on a small synthetic fit (1 drop of 40 ms, contact.kappa and
-// tdb.support.axial_stiffness, a fitted z sensor offset): well formed and self-contained, its sections, five
+// tdb.support.axial_stiffness, a fitted z sensor offset): well formed and self-contained, its sections, seven (five, and a profile per parameter)
 // labelled SVG plots (measured against simulated and residuals per channel, the cost history), the estimates
 // with their standard errors, a p x p correlation matrix with 1 on its diagonal, the verdicts summary.json holds
 // (none made up when it holds none), and the reports of interrupted runs, which say what is missing.
@@ -121,15 +121,18 @@ TEST_F(ReportCalibrateTest, IsWellFormedSelfContainedAndHasItsSections) {
   EXPECT_THAT(html, HasSubstr("SHA-256"));
 }
 
-TEST_F(ReportCalibrateTest, HasFivePlotsEachAValidLightSvgWithLabelledAxes) {
+// 5 fit plots and a profile (calibrate.profile is on by default) per fitted parameter: 2
+TEST_F(ReportCalibrateTest, HasSevenPlotsEachAValidLightSvgWithLabelledAxes) {
   const tdb::report::ReportOutcome outcome = tdb::report::BuildReport(run_);
-  EXPECT_EQ(outcome.plots, 5);
+  EXPECT_EQ(outcome.plots, 7);
   const std::string html = Read(outcome.path);
   const std::vector<std::string> svgs = tdb_test::SvgElements(html);
-  ASSERT_EQ(svgs.size(), 5u);
-  // measured against simulated per channel, the residuals per channel (σ on the left, the unit on the right),
-  // the cost history
+  ASSERT_EQ(svgs.size(), 7u);
+  // the profiles (their section comes first), measured against simulated per channel, the residuals per
+  // channel (σ on the left, the unit on the right), the cost history
   const std::vector<std::vector<std::string>> labels = {
+      {"Δχ² [-]", "95 % threshold Δχ² = 3.841", "estimate"},
+      {"Δχ² [-]", "95 % threshold Δχ² = 3.841", "estimate"},
       {"t [ms]", "z [µm]", "measured − fitted offset", "simulated, fitted"},
       {"t [ms]", "axial_force [kN]", "measured", "simulated, start values"},
       {"t [ms]", "(simulated − measured) / σ [-]", "simulated − measured [µm]"},
@@ -242,7 +245,7 @@ TEST_F(ReportCalibrateTest, ASummaryWithoutVerdictsSaysTheyAreMissing) {
   EXPECT_EQ(Row(html, "fit"), "") << "no verdict is made up";
   // the rest of the report is still there
   tdb_test::ExpectSections(html, {"Verdicts", "Estimates", "Correlation matrix", "Residuals", "Fit statistics"});
-  EXPECT_EQ(outcome.plots, 5);
+  EXPECT_EQ(outcome.plots, 7);
 }
 
 TEST_F(ReportCalibrateTest, AnInterruptedRunGetsAReportThatSaysWhatIsMissing) {
@@ -268,9 +271,9 @@ TEST_F(ReportCalibrateTest, ARunWithoutTracesStillShowsTheEstimates) {
   const tdb::report::ReportOutcome outcome = tdb::report::BuildReport(partial);
   ASSERT_EQ(outcome.missing.size(), 1u);
   EXPECT_THAT(outcome.missing[0], HasSubstr("traces.csv"));
-  EXPECT_EQ(outcome.plots, 1);  // the cost history only
+  EXPECT_EQ(outcome.plots, 3);  // the cost history and the two profiles (from summary.json)
   const std::string html = Read(outcome.path);
-  EXPECT_EQ(Count(html, "<svg"), 1);
+  EXPECT_EQ(Count(html, "<svg"), 3);
   tdb_test::ExpectSections(html, {"Estimates", "Correlation matrix", "Residuals", "Fit statistics"});
   EXPECT_THAT(html, Not(HasSubstr("<h2>Measured and simulated")));
 }
