@@ -19,6 +19,7 @@
 
 #include "calibration/fit_evaluation.h"
 #include "calibration/fit_setup.h"
+#include "calibration/profile.h"
 #include "core/simulation.h"
 
 namespace tdb::calibration {
@@ -481,6 +482,9 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
                               " iterations (no_convergence), the estimates are not a verified minimum (raise "
                               "calibrate.max_iterations)");
   }
+  // profile likelihood: the intervals where the cost is not quadratic, and the parameters the data do not bound
+  if (options.profile_points > 0)
+    internal::ProfileParameters(problem, setup, options, evaluator, u, summary.final_cost, s2, &result);
 
   // residual RMS per term, feature comparisons and traces
   for (const SeriesTerm& term : setup.series) {
@@ -619,6 +623,7 @@ std::string CalibrationResult::BriefReport() const {
                Num(correlation(a, b), 3);
     }
   if (!pairs.empty()) out << "correlation: " << pairs << "\n";
+  out << profile.BriefReport();
   out << "identifiable: " << (identifiable ? "yes" : "NO") << "\n";
   for (const auto& warning : warnings) out << "warning: " << warning << "\n";
   for (const auto& note : notes) out << "note: " << note << "\n";

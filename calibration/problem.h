@@ -132,6 +132,11 @@ struct CalibrationOptions {
   // called after every Ceres iteration (from the solver's thread; iteration 0 is the initial point), e.g. for a
   // progress line; empty: none. Not part of the result: the same record lands in CalibrationResult::history.
   std::function<void(const IterationRecord&)> on_iteration;
+  // [-] >= 0; profile likelihood (profile.h): points per side of each parameter's profile, 0 = no profiles.
+  // Each point is a re-optimization of the other parameters (a few iterations of 2 p + 1 simulations per drop),
+  // so 6 points cost about as much as the fit once per parameter and side; the library's default is off.
+  int profile_points = 0;
+  int profile_max_iterations = 10;  // [-] >= 1; Ceres iterations per profile point (warm-started)
   bool IsValid(std::string* why) const;
 };
 
