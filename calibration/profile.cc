@@ -20,6 +20,12 @@
 
 namespace tdb::calibration {
 
+int DigitsToTellApart(double low, double high) {
+  const double width = high - low, size = std::max(std::abs(low), std::abs(high));
+  return width > 0 && std::isfinite(width) ? std::clamp(3 + static_cast<int>(std::ceil(std::log10(size / width))), 3, 9)
+                                           : 4;
+}
+
 const char* ProfileIntervalKindName(ProfileIntervalKind kind) {
   switch (kind) {
     case ProfileIntervalKind::kTwoSided:
@@ -190,12 +196,9 @@ class SideProfiler {
   bool bounded_ = false;
 };
 
-// With enough digits to tell the ends apart: a 0.03 % interval of 1e9 must not read "[1e+09, 1e+09]".
+// With enough digits to tell the ends apart.
 std::string Interval(double lower, double upper, const std::string& unit) {
-  const double width = upper - lower, size = std::max(std::abs(lower), std::abs(upper));
-  const int digits = width > 0 && std::isfinite(width)
-                         ? std::clamp(3 + static_cast<int>(std::ceil(std::log10(size / width))), 3, 9)
-                         : 4;
+  const int digits = DigitsToTellApart(lower, upper);
   return "[" + Num(lower, digits) + ", " + Num(upper, digits) + "] " + unit;
 }
 

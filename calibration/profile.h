@@ -78,6 +78,10 @@ struct ProfileLikelihood {
 struct CalibrationProblem;
 struct CalibrationOptions;
 struct CalibrationResult;
+// Significant digits (3 to 9) that tell the ends of [low, high] apart when both are written to that many: a
+// 0.03 % interval of 1e9 must not read "[1e+09, 1e+09]". 4 for an empty or unbounded interval.
+int DigitsToTellApart(double low, double high);
+
 namespace internal {
 struct Setup;
 class Evaluator;

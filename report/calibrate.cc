@@ -19,6 +19,7 @@
 
 #include "calibration/calibration.h"
 #include "calibration/features.h"
+#include "calibration/profile.h"
 #include "cli/csv.h"
 #include "report/gnuplot.h"
 #include "report/kinds.h"
@@ -533,11 +534,7 @@ std::string CostPlot(const Json& c) {
 // Profile likelihood (calibration/profile.h): per parameter delta chi^2 against the value held, the threshold
 // line and the estimate; the table of the profile intervals beside the covariance ones. Empty when the run
 // computed no profiles.
-// Significant digits that tell the ends of [low, high] apart (a 0.03 % interval of 1e9 is not "1e+09 … 1e+09").
-int ProfileDigits(double low, double high) {
-  const double width = high - low, size = std::max(std::abs(low), std::abs(high));
-  return width > 0 && std::isfinite(width) ? std::clamp(3 + static_cast<int>(std::ceil(std::log10(size / width))), 3, 9) : 4;
-}
+int ProfileDigits(double low, double high) { return calibration::DigitsToTellApart(low, high); }
 
 std::string ProfileValueText(double value, double low, double high) {
   return fmt::format("{:.{}g}", value, ProfileDigits(low, high));
