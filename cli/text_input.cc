@@ -125,14 +125,24 @@ std::size_t FindInvalidUtf8(std::string_view text) {
 }
 
 void CheckUtf8(std::string_view text, const std::string& source) {
+  auto where = [&](std::size_t bad) {
+    int line = 1;
+    std::size_t line_start = 0;
+    for (std::size_t i = 0; i < bad; ++i)
+      if (text[i] == '\n') ++line, line_start = i + 1;
+    return fmt::format("{}:{}:{}", source, line, bad - line_start + 1);
+  };
   const std::size_t bad = FindInvalidUtf8(text);
-  if (bad == std::string_view::npos) return;
-  int line = 1;
-  std::size_t line_start = 0;
-  for (std::size_t i = 0; i < bad; ++i)
-    if (text[i] == '\n') ++line, line_start = i + 1;
-  throw InputError(fmt::format("{}:{}:{}: not UTF-8: byte 0x{:02X}; tdb reads UTF-8 text (save the file as UTF-8)",
-                               source, line, bad - line_start + 1, static_cast<unsigned char>(text[bad])));
+  if (bad != std::string_view::npos)
+    throw InputError(fmt::format("{}: not UTF-8: byte 0x{:02X}; tdb reads UTF-8 text (save the file as UTF-8)",
+                                 where(bad), static_cast<unsigned char>(text[bad])));
+  // valid UTF-8 but not text: a NUL or another control character (tab, line feed and carriage return aside) has
+  // no place in a study or a recording, and one written back into a file would not read the same
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7F)
+      throw InputError(fmt::format("{}: a control character (byte 0x{:02X}), not text; remove it", where(i), c));
+  }
 }
 
 }  // namespace tdb::cli
