@@ -114,19 +114,18 @@ ParetoResult ParetoFront(const DesignProblem& problem, const OptimizerOptions& o
     if (!observer) return;
     DesignEvaluationRecord out = record;
     out.index = next_index++;
-    if (scorer) {
-      DesignPoint point;
-      point.x_si = record.x_si;
-      point.scenarios = *record.scenarios;
-      point = score(std::move(point));
-      out.ok = point.ok;
-      out.message = point.message;
-      out.objective = point.objective;
-      out.objective_terms = point.objective_terms;
-      out.constraint_values = point.constraint_values;
-      out.feasible = point.feasible;
+    if (scorer) {  // scored once by the original problem, whatever sub-problem asked for the design
       const PointEvaluation value = scorer->Score(*record.scenarios);
+      out.ok = value.ok;
+      out.message = value.message;
+      out.objective = value.ok ? value.objective : kNaN;
       out.constraint_residuals = value.constraints;
+      out.feasible = value.ok;
+      for (double g : value.constraints) out.feasible = out.feasible && g <= options.feasibility_tolerance;
+      if (const DesignDetails* details = DetailsOf(value)) {
+        out.objective_terms = details->objective_terms;
+        out.constraint_values = details->constraint_values;
+      }
     }
     observer(out);
   };
