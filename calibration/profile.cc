@@ -91,7 +91,7 @@ class SideProfiler {
       std::vector<double> u = warm;
       double delta = 0;
       const bool ok = Optimize(d, &u, &delta);
-      side.points.push_back({Value(d), ok ? delta : kNaN, ok, false});
+      side.points.push_back({Value(d), ok ? delta : kNaN, ok, false, ok ? u : std::vector<double>{}});
       if (!ok) {
         ++side.failed;
         continue;
@@ -175,7 +175,7 @@ class SideProfiler {
         ++side->failed;
         break;
       }
-      side->points.push_back({Value(d), delta, true, true});
+      side->points.push_back({Value(d), delta, true, true, u});
       if (std::abs(delta - threshold) < 0.02 * threshold) return d;
       if (delta < threshold)
         d_in = d, delta_in = delta, warm = u;
@@ -257,7 +257,7 @@ void ProfileParameters(const CalibrationProblem& problem, const Setup& setup, co
     pr.lower_bound = parameter.lower;
     pr.upper_bound = parameter.upper;
     pr.points = below.points;
-    pr.points.push_back({estimate.value, 0.0, true, false});
+    pr.points.push_back({estimate.value, 0.0, true, false, u});
     pr.points.insert(pr.points.end(), above.points.begin(), above.points.end());
     std::sort(pr.points.begin(), pr.points.end(),
               [](const ProfilePoint& a, const ProfilePoint& b) { return a.value < b.value; });
@@ -329,6 +329,12 @@ void ProfileParameters(const CalibrationProblem& problem, const Setup& setup, co
                                  Interval(pr.covariance_lower, pr.covariance_upper, pr.unit) +
                                  " disagrees with the profile's " + Interval(pr.lower, pr.upper, pr.unit) + ": " +
                                  pr.disagreement + "; trust the profile");
+    for (const ProfilePoint& point : pr.points)
+      if (point.ok && point.delta_chi2 < profile.lowest_delta_chi2 && !point.coordinates.empty()) {
+        profile.lowest_delta_chi2 = point.delta_chi2;
+        profile.lowest_coordinates = point.coordinates;
+        profile.lowest_parameter = parameter.name;
+      }
     if (pr.lowest_delta_chi2 < -0.5 * threshold)
       result->warnings.push_back("the profile of " + parameter.name + " found a cost lower than the fit's (delta chi^2 " +
                                  Num(pr.lowest_delta_chi2, 3) + "): the fit did not reach the minimum");
@@ -337,7 +343,9 @@ void ProfileParameters(const CalibrationProblem& problem, const Setup& setup, co
                                  " failed to re-optimize");
     profile.parameters.push_back(std::move(pr));
   }
-  result->identifiable = result->identifiable &&
+  profile.found_lower_minimum = profile.lowest_delta_chi2 < -0.5 * threshold;
+  // intervals read from a cost that is not the minimum's are not the data's: nothing is established
+  result->identifiable = result->identifiable && !profile.found_lower_minimum &&
                          std::all_of(profile.parameters.begin(), profile.parameters.end(),
                                      [](const ParameterProfile& pr) { return pr.identifiable; });
   profile.simulations = evaluator.simulations() - simulations_before;

@@ -29,6 +29,9 @@ struct ProfilePoint {
   double delta_chi2 = 0;   // [-] 2 (cost - cost_min) / s^2; negative: a lower cost than the fit's
   bool ok = true;          // false: the re-optimization failed (no simulation succeeded there)
   bool refinement = false; // a point added to locate the threshold crossing (not on the grid)
+  // [fitted] the re-optimized point (parameters, then offsets): where a refit starts when the profile finds a
+  // lower cost than the fit's
+  std::vector<double> coordinates;
 };
 
 enum class ProfileIntervalKind {
@@ -70,6 +73,12 @@ struct ProfileLikelihood {
   std::vector<ParameterProfile> parameters;  // in the order of CalibrationProblem::parameters
   double wall_time_s = 0;  // [s]
   long simulations = 0;    // [-] of the profiles
+  // A profile point with a cost clearly below the fit's (delta chi^2 < -threshold / 2): the fit stopped short of
+  // the minimum, and intervals measured from its cost are not the data's. Calibrate re-fits from there.
+  bool found_lower_minimum = false;
+  double lowest_delta_chi2 = 0;               // [-] the lowest over all profiles
+  std::vector<double> lowest_coordinates;     // [fitted] its point (parameters, then offsets)
+  std::string lowest_parameter;               // the parameter whose profile found it
   // The profiles as terminal lines: interval, kind, identifiability in the words of the report, and the
   // covariance interval beside it.
   std::string BriefReport() const;
