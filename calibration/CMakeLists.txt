@@ -10,6 +10,7 @@ add_library(tdb_calibration STATIC
   fit_setup.cc
   measured_drop.cc
   problem.cc
+  posterior.cc
   profile.cc
   synthetic_data.cc)
 add_library(tdb::calibration ALIAS tdb_calibration)

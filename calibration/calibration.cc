@@ -19,6 +19,7 @@
 
 #include "calibration/fit_evaluation.h"
 #include "calibration/fit_setup.h"
+#include "calibration/posterior.h"
 #include "calibration/profile.h"
 #include "core/simulation.h"
 
@@ -485,6 +486,10 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
   // profile likelihood: the intervals where the cost is not quadratic, and the parameters the data do not bound
   if (options.profile_points > 0)
     internal::ProfileParameters(problem, setup, options, evaluator, u, summary.final_cost, s2, &result);
+  // the posterior where asked (posterior.h): after the profiles, whose intervals spread the walkers' start
+  if (options.posterior.steps > 0)
+    result.posterior = internal::SamplePosterior(problem, setup, options, options.posterior, u, s2, result,
+                                                 &result.warnings);
 
   // residual RMS per term, feature comparisons and traces
   for (const SeriesTerm& term : setup.series) {

@@ -12,6 +12,7 @@
 
 #include "calibration/features.h"
 #include "calibration/measured_drop.h"
+#include "calibration/posterior.h"
 #include "core/parameters.h"
 
 namespace tdb::calibration {
@@ -137,6 +138,8 @@ struct CalibrationOptions {
   // so 6 points cost about as much as the fit once per parameter and side; the library's default is off.
   int profile_points = 0;
   int profile_max_iterations = 10;  // [-] >= 1; Ceres iterations per profile point (warm-started)
+  // Bayesian posterior by MCMC (posterior.h), off by default (steps = 0): walkers x steps simulations per drop
+  PosteriorOptions posterior;
   bool IsValid(std::string* why) const;
 };
 

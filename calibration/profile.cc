@@ -26,6 +26,11 @@ int DigitsToTellApart(double low, double high) {
                                            : 4;
 }
 
+std::string IntervalText(double low, double high, const std::string& unit) {
+  const int digits = DigitsToTellApart(low, high);
+  return "[" + internal::Num(low, digits) + ", " + internal::Num(high, digits) + "] " + unit;
+}
+
 const char* ProfileIntervalKindName(ProfileIntervalKind kind) {
   switch (kind) {
     case ProfileIntervalKind::kTwoSided:
@@ -196,12 +201,6 @@ class SideProfiler {
   bool bounded_ = false;
 };
 
-// With enough digits to tell the ends apart.
-std::string Interval(double lower, double upper, const std::string& unit) {
-  const int digits = DigitsToTellApart(lower, upper);
-  return "[" + Num(lower, digits) + ", " + Num(upper, digits) + "] " + unit;
-}
-
 }  // namespace
 
 void ProfileParameters(const CalibrationProblem& problem, const Setup& setup, const CalibrationOptions& options,
@@ -322,12 +321,12 @@ void ProfileParameters(const CalibrationProblem& problem, const Setup& setup, co
                                                                 : "above the estimate";
       result->warnings.push_back("not identifiable from these data: " + parameter.name + " (the profile stays within " +
                                  "delta chi^2 = " + Num(threshold, 3) + " " + sides_text +
-                                 " up to the bound); the data allow " + Interval(pr.lower, pr.upper, pr.unit));
+                                 " up to the bound); the data allow " + IntervalText(pr.lower, pr.upper, pr.unit));
     }
     if (!pr.agrees && understates)
       result->warnings.push_back("the covariance interval of " + parameter.name + " " +
-                                 Interval(pr.covariance_lower, pr.covariance_upper, pr.unit) +
-                                 " disagrees with the profile's " + Interval(pr.lower, pr.upper, pr.unit) + ": " +
+                                 IntervalText(pr.covariance_lower, pr.covariance_upper, pr.unit) +
+                                 " disagrees with the profile's " + IntervalText(pr.lower, pr.upper, pr.unit) + ": " +
                                  pr.disagreement + "; trust the profile");
     for (const ProfilePoint& point : pr.points)
       if (point.ok && point.delta_chi2 < profile.lowest_delta_chi2 && !point.coordinates.empty()) {
@@ -364,9 +363,9 @@ std::string ProfileLikelihood::BriefReport() const {
       << "; " << points_per_side << " points per side, " << simulations << " simulations, "
       << internal::Num(wall_time_s, 3) << " s):\n";
   for (const ParameterProfile& pr : parameters) {
-    out << "  " << pr.name << ": " << internal::Interval(pr.lower, pr.upper, pr.unit) << " " << ProfileIntervalKindName(pr.kind);
-    if (!pr.identifiable) out << ", not identifiable from these data: the data allow " << internal::Interval(pr.lower, pr.upper, pr.unit);
-    out << "; covariance " << internal::Interval(pr.covariance_lower, pr.covariance_upper, pr.unit)
+    out << "  " << pr.name << ": " << IntervalText(pr.lower, pr.upper, pr.unit) << " " << ProfileIntervalKindName(pr.kind);
+    if (!pr.identifiable) out << ", not identifiable from these data: the data allow " << IntervalText(pr.lower, pr.upper, pr.unit);
+    out << "; covariance " << IntervalText(pr.covariance_lower, pr.covariance_upper, pr.unit)
         << (pr.agrees ? " (agrees)" : " (DISAGREES: " + pr.disagreement + ")") << "\n";
   }
   return out.str();

@@ -90,6 +90,8 @@ struct CalibrationResult;
 // Significant digits (3 to 9) that tell the ends of [low, high] apart when both are written to that many: a
 // 0.03 % interval of 1e9 must not read "[1e+09, 1e+09]". 4 for an empty or unbounded interval.
 int DigitsToTellApart(double low, double high);
+// "[low, high] unit" with DigitsToTellApart digits
+std::string IntervalText(double low, double high, const std::string& unit);
 
 namespace internal {
 struct Setup;
