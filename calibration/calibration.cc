@@ -629,6 +629,7 @@ std::string CalibrationResult::BriefReport() const {
     }
   if (!pairs.empty()) out << "correlation: " << pairs << "\n";
   out << profile.BriefReport();
+  out << posterior.BriefReport();
   out << "identifiable: " << (identifiable ? "yes" : "NO") << "\n";
   for (const auto& warning : warnings) out << "warning: " << warning << "\n";
   for (const auto& note : notes) out << "note: " << note << "\n";

@@ -285,7 +285,7 @@ Posterior SamplePosterior(const CalibrationProblem& problem, const Setup& setup,
   for (auto& chain : chains) chain.reserve(steps);
   const std::size_t burn = static_cast<std::size_t>(std::floor(posterior.burn_in * static_cast<double>(steps)));
   out.burn_in_steps = static_cast<int>(burn);
-  long accepted_kept = 0, proposed_kept = 0;
+  long accepted_kept = 0, proposed_kept = 0, accepted_all = 0, proposed_all = 0;
   const double a = posterior.stretch;
   const std::size_t half = walkers / 2;
   for (std::size_t step = 0; step < steps; ++step) {
@@ -315,6 +315,8 @@ Posterior SamplePosterior(const CalibrationProblem& problem, const Setup& setup,
         const double log_ratio = (static_cast<double>(p) - 1) * std::log(z[i]) + value[i] - logp[k];
         const bool accept = std::isfinite(value[i]) && log_u[i] < log_ratio;
         if (accept) x[k] = proposal[i], logp[k] = value[i];
+        ++proposed_all;
+        accepted_all += accept;
         if (step >= burn) {
           ++proposed_kept;
           accepted_kept += accept;
@@ -322,6 +324,10 @@ Posterior SamplePosterior(const CalibrationProblem& problem, const Setup& setup,
       }
     }
     for (std::size_t k = 0; k < walkers; ++k) chains[k].push_back(x[k]);
+    if (posterior.on_step) {
+      posterior.on_step(static_cast<int>(step + 1), posterior.steps,
+                        proposed_all ? static_cast<double>(accepted_all) / static_cast<double>(proposed_all) : 0.0);
+    }
   }
   out.acceptance_rate = proposed_kept ? static_cast<double>(accepted_kept) / static_cast<double>(proposed_kept) : 0;
   out.failed_points = failed;
@@ -361,6 +367,10 @@ Posterior SamplePosterior(const CalibrationProblem& problem, const Setup& setup,
     if (!(summary.rhat < kPosteriorMaxRhat))
       problems.push_back("R-hat of " + parameter.name + " " + Num(summary.rhat, 3) + " (walkers disagree; needs < " +
                          Num(kPosteriorMaxRhat, 3) + ")");
+    if (static_cast<double>(kept) < kPosteriorMinTauMultiple * summary.autocorrelation_time)
+      problems.push_back("the kept chain of " + parameter.name + " is " + std::to_string(kept) +
+                         " steps, under " + Num(kPosteriorMinTauMultiple, 2) + " autocorrelation times (" +
+                         Num(summary.autocorrelation_time, 3) + " steps): too short to estimate them");
     if (!(summary.effective_samples >= kPosteriorMinEss))
       problems.push_back("effective samples of " + parameter.name + " " + Num(summary.effective_samples, 3) +
                          " (autocorrelation time " + Num(summary.autocorrelation_time, 3) + " steps; needs >= " +
@@ -389,9 +399,8 @@ Posterior SamplePosterior(const CalibrationProblem& problem, const Setup& setup,
 
   out.converged = problems.empty();
   for (std::size_t k = 0; k < problems.size(); ++k) out.diagnosis += (k ? "; " : "") + problems[k];
-  if (!out.converged && warnings)
-    warnings->push_back("the posterior sample has not converged: " + out.diagnosis +
-                        "; its quantiles are not yet the posterior's (more steps: calibrate.posterior.steps)");
+  (void)warnings;  // a sample that has not converged is its own verdict (study/calibration_verdicts.cc), not an
+                   // identifiability warning
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
@@ -408,7 +417,8 @@ std::string Posterior::BriefReport() const {
     o << "  " << p.name << ": mean " << internal::Num(p.mean, 4) << " " << p.unit << ", 95 % credible "
       << IntervalText(p.lower, p.upper, p.unit) << "; R-hat " << internal::Num(p.rhat, 3) << ", "
       << internal::Num(p.effective_samples, 3) << " effective samples\n";
-  o << (converged ? "  converged (every R-hat < 1.05, every effective sample size >= 100)\n"
+  o << (converged ? "  converged (every R-hat < " + internal::Num(kPosteriorMaxRhat, 3) + ", every effective sample size >= " +
+                        internal::Num(kPosteriorMinEss, 3) + ")\n"
                   : "  NOT converged: " + diagnosis + "\n");
   return o.str();
 }

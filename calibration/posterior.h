@@ -13,12 +13,16 @@
 // Diagnostics per parameter: the split R-hat over the walkers' chains (Gelman et al., Bayesian Data Analysis,
 // 3rd ed., §11.4), the integrated autocorrelation time of the ensemble-mean chain with Sokal's automatic window
 // (c = 5, as emcee), and the effective sample size walkers x kept steps / tau. The sample is called converged
-// when every R-hat is below 1.05 and every effective sample size is at least 100.
+// when every R-hat is below 1.1 (BDA3's rule; the walkers of an ensemble are each autocorrelated over tens of
+// steps, so a per-walker R-hat under 1.01-1.05 would take thousands of steps on a smooth 2-d posterior: measured
+// 1.11 after 800 steps, tau ~ 20), every effective sample size is at least 100, and the kept chain is at least 20
+// autocorrelation times long.
 #ifndef TDB_CALIBRATION_POSTERIOR_H_
 #define TDB_CALIBRATION_POSTERIOR_H_
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,11 +36,17 @@ struct PosteriorOptions {
   double burn_in = 0.5; // [-] [0, 0.9]; fraction of the steps discarded as burn-in
   double stretch = 2.0; // [-] > 1; a of the stretch move's z ~ 1/sqrt(z) on [1/a, a] (Goodman and Weare: 2)
   std::uint32_t seed = 1;
+  // called after every step (from the sampler's thread) with the steps done, the steps asked for and the
+  // acceptance so far, e.g. for a progress line; empty: none
+  std::function<void(int done, int steps, double acceptance)> on_step;
   bool IsValid(std::string* why) const;
 };
 
-inline constexpr double kPosteriorMaxRhat = 1.05;   // [-] split R-hat above it: the walkers disagree
+inline constexpr double kPosteriorMaxRhat = 1.1;    // [-] split R-hat above it: the walkers disagree
 inline constexpr double kPosteriorMinEss = 100;     // [-] effective samples below it: too few to read quantiles
+// [-] a kept chain shorter than this many autocorrelation times cannot estimate them (emcee's rule of thumb, 50;
+// 20 here since tau is only used for the effective sample size, itself checked)
+inline constexpr double kPosteriorMinTauMultiple = 20;
 
 struct PosteriorParameter {
   std::string name;
@@ -77,7 +87,8 @@ struct Setup;
 // Samples the posterior from the finished fit `fit` at the fitted coordinates u (parameters, then nuisance), with
 // the residual variance s2 (NaN without dof). The walkers start spread over the profile's 95 % intervals when
 // fit.profile is computed, else over +-2 covariance standard errors (clipped to the bounds; a coordinate with
-// neither over its bounds, or +-1 fitted unit). A sample that has not converged adds a warning to *warnings.
+// neither over its bounds, or +-1 fitted unit). *warnings gets what stopped the sampler from sampling; a sample
+// that has not converged says so in Posterior::diagnosis (a verdict of its own, not an identifiability warning).
 Posterior SamplePosterior(const CalibrationProblem& problem, const Setup& setup, const CalibrationOptions& options,
                           const PosteriorOptions& posterior, const std::vector<double>& u, double s2,
                           const CalibrationResult& fit, std::vector<std::string>* warnings);

@@ -35,6 +35,7 @@ add_library(tdb_cli STATIC
   atomic_file.cc
   bench.cc
   calibrate_run.cc
+  calibrate_posterior_output.cc
   calibrate_section.cc
   catalog_text.cc
   compare_run.cc

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/atomic_file.h"
+#include "cli/calibrate_posterior_output.h"
 #include "cli/csv.h"
 #include "cli/effective_study.h"
 #include "cli/json_codec.h"
@@ -144,6 +145,7 @@ std::string SummaryJson(const Study& study, const cal::CalibrationResult& result
                             {"wall_time_s", JsonNumber(h.wall_time_s)},
                             {"simulations", h.simulations}});
   c["profile"] = ProfileJson(result.profile);
+  c["posterior"] = PosteriorJson(result.posterior);
   c["simulations"] = result.simulations;
   c["failed_simulations"] = result.failed_simulations;
   c["last_failure"] = result.last_failure;
@@ -177,6 +179,15 @@ CalibrateRun RunCalibrate(const Study& study, const std::filesystem::path& folde
           progress.Add({r.iteration, r.cost, r.step_norm, r.step_successful, r.simulations}, elapsed());
       if (!line.empty()) say(line);
     };
+  // the posterior's steps: a line at most once a second (hundreds of steps take minutes)
+  double last_posterior_line = -1;
+  if (say)
+    options.posterior.on_step = [&](int done, int steps, double acceptance) {
+      const double now = elapsed();
+      if (now - last_posterior_line < 1.0 && done < steps) return;
+      last_posterior_line = now;
+      say(fmt::format("tdb: posterior step {}/{}  {:.3g} s  acceptance {:.2f}", done, steps, now, acceptance));
+    };
   CalibrateRun run{cal::Calibrate(problem, options), {}};
   if (say)
     if (const std::string line = progress.Finish(elapsed()); !line.empty()) say(line);
@@ -184,6 +195,8 @@ CalibrateRun RunCalibrate(const Study& study, const std::filesystem::path& folde
   run.verdicts = study::JudgeCalibration(problem, result);
   WriteFileAtomically(folder / "summary.json", SummaryJson(study, result, run.verdicts));
   WriteFileAtomically(folder / "traces.csv", TracesCsv(result));
+  if (const std::string draws = PosteriorCsv(result.posterior); !draws.empty())
+    WriteFileAtomically(folder / "posterior.csv", draws);
   if (result.ok()) {
     Study calibrated;
     calibrated.name = study.name + "_calibrated";

@@ -1,6 +1,7 @@
 #include "cli/calibrate_section.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -127,12 +128,40 @@ void ParseProfileKeys(const YamlNode& section, cal::CalibrationOptions* options)
     options->profile_max_iterations = static_cast<int>(Integer(*n, 1, 1000));
 }
 
+// calibrate.posterior: false (the default: none), true (kDefaultPosteriorSteps steps, the other settings at
+// their defaults) or {steps, walkers, burn_in, seed} (calibration/posterior.h).
+constexpr int kDefaultPosteriorSteps = 400;
+void ParsePosteriorKeys(const YamlNode& section, cal::CalibrationOptions* options) {
+  const YamlNode* posterior = section.Find("posterior");
+  if (!posterior) return;
+  cal::PosteriorOptions& o = options->posterior;
+  if (!posterior->IsMap()) {
+    const std::optional<bool> on = posterior->IsScalar() ? ParseBool(posterior->text) : std::nullopt;
+    if (!on)
+      posterior->Fail(fmt::format("expected true, false or {{steps: N, walkers: W, burn_in: F, seed: S}}, got {}",
+                                  Describe(*posterior)));
+    o.steps = *on ? kDefaultPosteriorSteps : 0;
+    return;
+  }
+  CheckKeys(*posterior, {"steps", "walkers", "burn_in", "seed"}, {});
+  o.steps = kDefaultPosteriorSteps;
+  if (const YamlNode* n = posterior->Find("steps")) o.steps = static_cast<int>(Integer(*n, 0, 1000000));
+  if (const YamlNode* n = posterior->Find("walkers")) {
+    o.walkers = static_cast<int>(Integer(*n, 0, 10000));
+    if (o.walkers != 0 && (o.walkers < 4 || o.walkers % 2 != 0))
+      n->Fail(fmt::format("is {}; allowed: 0 (automatic: 2 p + 2, at least 8) or an even number >= 4", o.walkers));
+  }
+  if (const YamlNode* n = posterior->Find("burn_in"))
+    o.burn_in = Quantity(*n, Dimension::kDimensionless, Range{0.0, false, 0.9, false, "in [0, 0.9] (a fraction of the steps)"});
+  if (const YamlNode* n = posterior->Find("seed")) o.seed = static_cast<std::uint32_t>(Integer(*n, 0, 4294967295L));
+}
+
 }  // namespace
 
 const std::vector<std::string>& CalibrateSectionKeys() {
   static const std::vector<std::string> keys = {"drops",    "parameters",     "time_series",        "features",
                                                 "loss",     "max_iterations", "relative_tolerance", "threads",
-                                                "profile"};
+                                                "profile",  "posterior"};
   return keys;
 }
 
@@ -308,6 +337,7 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
                  Range{0.0, false, 1e-2, false, "in [0, 1e-2] (0: the study's simulation.relative_tolerance)"});
   if (const YamlNode* n = section.Find("threads")) options.threads = static_cast<int>(Integer(*n, 0));
   ParseProfileKeys(section, &options);
+  ParsePosteriorKeys(section, &options);
 
   // the recordings, and how far each drop is simulated: its explicit duration, else the recording's length (its
   // last time sample), never a window of one of its series (which would cut the others of that drop)

@@ -380,6 +380,14 @@ std::string CalibrateSectionYaml(const CalibrateDefinition* definition) {
   out += fmt::format("  max_iterations: {}\n", o.max_iterations);
   out += "  relative_tolerance: " + Num(o.relative_tolerance) + "\n";
   out += fmt::format("  threads: {}\n", o.threads);
+  if (o.profile_points > 0)
+    out += fmt::format("  profile: {{points_per_side: {}, max_iterations: {}}}\n", o.profile_points,
+                       o.profile_max_iterations);
+  else
+    out += "  profile: false\n";
+  if (o.posterior.steps > 0)
+    out += fmt::format("  posterior: {{steps: {}, walkers: {}, burn_in: {}, seed: {}}}\n", o.posterior.steps,
+                       o.posterior.walkers, Num(o.posterior.burn_in), o.posterior.seed);
   return out;
 }
 

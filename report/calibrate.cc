@@ -21,6 +21,7 @@
 #include "calibration/features.h"
 #include "calibration/profile.h"
 #include "cli/csv.h"
+#include "report/calibrate_posterior.h"
 #include "report/gnuplot.h"
 #include "report/kinds.h"
 #include "study/calibration_verdicts.h"
@@ -678,7 +679,7 @@ KindReport CalibrateReport(const fs::path& folder, const Study& study, const Jso
     body += "<p>The calibrated model: <code>calibrated.yaml</code> in this folder, a simulate study with the fitted "
             "values (<code>tdb run calibrated.yaml</code>).</p>\n";
 
-  std::vector<std::string> profile_svgs;
+  std::vector<std::string> profile_svgs, posterior_svgs;
   if (have_result) {
     body += "<h2>Estimates</h2>\n<p>Standard errors from the Ceres covariance scaled by s²; the 95 % interval is "
             "±1.96 SE, multiplicative (× / ÷ exp(1.96 SE of ln)) for a log-scaled key. They assume independent Gaussian "
@@ -688,6 +689,8 @@ KindReport CalibrateReport(const fs::path& folder, const Study& study, const Jso
     body += "<h2>Identifiability</h2>\n" + IdentifiabilityHtml(c);
     const std::string profile_html = ProfileHtml(c.value("profile", Json::object()), &profile_svgs);
     if (!profile_html.empty()) body += "<h2>Profile likelihood</h2>\n" + profile_html;
+    const std::string posterior_html = PosteriorHtml(folder, c, &posterior_svgs);
+    if (!posterior_html.empty()) body += "<h2>Posterior (MCMC)</h2>\n" + posterior_html;
   }
 
   std::vector<std::string> trace_svgs, residual_svgs;
@@ -723,7 +726,8 @@ KindReport CalibrateReport(const fs::path& folder, const Study& study, const Jso
     body += "<h2>Fit statistics</h2>\n" + FitStatisticsHtml(c, definition) + "<div style=\"max-width:660px\">" +
             PlotsHtml(cost_svgs) + "</div>\n";
   }
-  report.plots = static_cast<int>(trace_svgs.size() + residual_svgs.size() + cost_svgs.size() + profile_svgs.size());
+  report.plots = static_cast<int>(trace_svgs.size() + residual_svgs.size() + cost_svgs.size() + profile_svgs.size() +
+                                   posterior_svgs.size());
 
   if (definition) body += "<h2>What the study fits</h2>\n" + ProblemHtml(*definition);
   body += "<h2>Inputs</h2>\n<p>The base model: every key of the effective study, in SI and in engineering units. The fit replaces the fitted keys "

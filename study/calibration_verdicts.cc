@@ -214,6 +214,22 @@ Verdict FailedSimulationsVerdict(const cal::CalibrationResult& result) {
   return v;
 }
 
+// Only when a posterior was sampled (calibrate.posterior): its convergence (calibration/posterior.h).
+Verdict PosteriorVerdict(const cal::CalibrationResult& result) {
+  Verdict v = Check("posterior", "posterior sample", cal::kPosteriorMaxRhat,
+                    fmt::format("R-hat < {}, effective samples >= {}", cal::kPosteriorMaxRhat, cal::kPosteriorMinEss));
+  const cal::Posterior& posterior = result.posterior;
+  double worst_rhat = 0;
+  for (const cal::PosteriorParameter& p : posterior.parameters) worst_rhat = std::max(worst_rhat, p.rhat);
+  if (posterior.parameters.empty()) return NotJudged(v, posterior.diagnosis.empty() ? "no sample" : posterior.diagnosis);
+  v.value = worst_rhat;
+  v.value_text = fmt::format("{} (largest R-hat {:.3g})", posterior.converged ? "converged" : "not converged", worst_rhat);
+  v.state = posterior.converged ? VerdictState::kPass : VerdictState::kReview;
+  v.reason = posterior.converged ? "the walkers agree and the sample is large enough to read its quantiles"
+                                 : posterior.diagnosis + "; raise calibrate.posterior.steps";
+  return v;
+}
+
 }  // namespace
 
 VerdictState NormalizedRmsState(double lowest, double highest) {
@@ -231,6 +247,7 @@ std::vector<Verdict> JudgeCalibration(const cal::CalibrationProblem& problem, co
   verdicts.push_back(CorrelationVerdict(result));
   verdicts.push_back(IdentifiabilityVerdict(result));
   verdicts.push_back(FailedSimulationsVerdict(result));
+  if (result.posterior.computed) verdicts.push_back(PosteriorVerdict(result));
   return verdicts;
 }
 

@@ -42,9 +42,9 @@ TEST(PosteriorDiagnostics, SplitRhatIsOneForAgreeingChainsAndLargeForChainsApart
   EXPECT_GT(internal::SplitRhat(apart), 1.1);
 }
 
-// The sample of a short fit (160 steps) already matches the profile; R-hat < 1.05 over the walkers' chains takes
-// longer (each walker's half-chain must hold many autocorrelation times): 800 steps, about 5 min on the shared
-// 2-core machine, behind TDB_LONG_TESTS.
+// The sample of a short fit (160 steps) already matches the profile; R-hat < 1.1 over the walkers' chains takes
+// longer (each walker's half-chain must hold many autocorrelation times): 1200 steps, about 5 min on the 2-core
+// machine, behind TDB_LONG_TESTS.
 void CheckWellDeterminedFit(int steps, bool expect_converged) {
   CalibrationProblem problem;
   problem.drops = {SyntheticAxialDrop(0.3e-3, 5, 0.02)};
@@ -66,7 +66,7 @@ void CheckWellDeterminedFit(int steps, bool expect_converged) {
   } else if (!posterior.converged) {
     // a short sample says why it is not converged, and warns
     EXPECT_FALSE(posterior.diagnosis.empty());
-    EXPECT_NE(result.BriefReport().find("posterior sample has not converged"), std::string::npos);
+    EXPECT_NE(result.BriefReport().find("NOT converged"), std::string::npos);
   }
   // the stretch move's healthy range
   EXPECT_GT(posterior.acceptance_rate, 0.2);
@@ -91,7 +91,7 @@ TEST(Posterior, WellDeterminedFitHasACredibleIntervalMatchingTheProfile) { Check
 
 TEST(Posterior, WellDeterminedFitConvergesInALongSample) {
   if (!std::getenv("TDB_LONG_TESTS")) GTEST_SKIP() << "set TDB_LONG_TESTS=1 to run (about 5 min)";
-  CheckWellDeterminedFit(800, true);
+  CheckWellDeterminedFit(1200, true);
 }
 
 TEST(Posterior, OffByDefaultAndValidated) {
