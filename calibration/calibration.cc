@@ -19,6 +19,7 @@
 
 #include "calibration/fit_evaluation.h"
 #include "calibration/fit_setup.h"
+#include "calibration/nuisance.h"
 #include "calibration/profile.h"
 #include "core/simulation.h"
 
@@ -216,7 +217,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
   Setup setup;
   if (!internal::BuildSetup(problem, options, &setup, &why)) return finish(CalibrationStatus::kInvalidInput, why);
 
-  const std::size_t p = setup.parameters, q = setup.offsets, P = p + q, N = setup.residuals;
+  const std::size_t p = setup.parameters, q = setup.nuisances(), P = p + q, N = setup.residuals;
   const int threads =
       options.threads > 0 ? options.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   Evaluator evaluator(problem, setup, threads);
@@ -230,7 +231,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
   // the initial point: every drop must simulate, and its channels must exist
   std::vector<double> u(P, 0.0);
   for (std::size_t j = 0; j < p; ++j) u[j] = ToFitted(problem.parameters[j], problem.parameters[j].initial);
-  const std::vector<double> u_initial(u.begin(), u.begin() + p);
+  const std::vector<double> u_initial = setup.SimulationKey(u.data());
   const CachedPoint* initial_point = cost_function.Point(u_initial, false);
   if (!initial_point) {
     record_counts();
@@ -241,6 +242,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
   }
   const std::vector<std::shared_ptr<const SimulationResult>> initial_results = initial_point->results;
   const Eigen::VectorXd initial_residuals = initial_point->residuals;
+  internal::StartTimeOffsets(setup, *initial_point, &u);  // each drop's best shift at the initial values
 
   // Ceres: one residual block over all drops, bounds in fitted coordinates
   ceres::Problem::Options problem_options;
@@ -252,6 +254,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
     if (std::isfinite(lo)) ceres_problem.SetParameterLowerBound(u.data(), static_cast<int>(j), lo);
     if (std::isfinite(hi)) ceres_problem.SetParameterUpperBound(u.data(), static_cast<int>(j), hi);
   }
+  internal::SetNuisanceBounds(setup, u.data(), &ceres_problem);
   ceres::Solver::Options solver_options;
   solver_options.minimizer_type = ceres::TRUST_REGION;
   solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
@@ -293,7 +296,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
   if (result.status == CalibrationStatus::kNoConvergence) result.message = "Ceres: " + summary.message;
 
   // the estimate: its simulations and Jacobian (cached from the last accepted step)
-  const std::vector<double> u_final(u.begin(), u.begin() + p);
+  const std::vector<double> u_final = setup.SimulationKey(u.data());
   const CachedPoint* final_point = cost_function.Point(u_final, true);
   if (!final_point) {
     record_counts();
@@ -301,9 +304,8 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
                   "the Jacobian at the estimate could not be evaluated: " + evaluator.last_failure());
   }
   const std::vector<std::shared_ptr<const SimulationResult>> final_results = final_point->results;
-  Eigen::VectorXd final_residuals = final_point->residuals;  // raw, offsets added below
-  for (const SeriesTerm& term : setup.series)
-    if (term.offset >= 0) final_residuals.segment(term.first, term.times.size()).array() += u[term.offset];
+  Eigen::VectorXd final_residuals;  // with the nuisance parameters
+  internal::ApplyNuisances(setup, *final_point, u.data(), &final_residuals, nullptr);
 
   // the Jacobian Ceres sees (robust loss applied), for the singular values
   Eigen::MatrixXd jacobian(static_cast<Eigen::Index>(N), static_cast<Eigen::Index>(P));
@@ -336,12 +338,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
     labels.push_back(problem.parameters[j].name);
     coordinate_labels.push_back(CoordinateLabel(problem.parameters[j]));
   }
-  for (const SeriesTerm& term : setup.series)
-    if (term.offset >= 0) {
-      const std::string label = "offset " + term.channel + " (" + problem.drops[term.drop].Label(term.drop) + ")";
-      labels.push_back(label);
-      coordinate_labels.push_back(label + "/sigma");
-    }
+  internal::AppendNuisanceLabels(problem, setup, &labels, &coordinate_labels);
   result.correlation_labels = labels;
 
   // covariance in fitted coordinates: Ceres (J^T J)^-1 by DENSE_SVD, times s^2; when rank-deficient, the
@@ -411,8 +408,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
   result.correlation = Eigen::MatrixXd::Constant(P, P, kNaN);
   Eigen::VectorXd dxdu(P);
   for (std::size_t j = 0; j < p; ++j) dxdu(j) = FittedDerivative(problem.parameters[j], u[j]);
-  for (const SeriesTerm& term : setup.series)
-    if (term.offset >= 0) dxdu(term.offset) = term.sigma;
+  internal::SetNuisanceScales(setup, &dxdu);
   for (std::size_t a = 0; a < P; ++a)
     for (std::size_t b = 0; b < P; ++b) {
       if (in_null_space[a] || in_null_space[b]) continue;
@@ -449,15 +445,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
     }
     result.estimates.push_back(estimate);
   }
-  for (const SeriesTerm& term : setup.series)
-    if (term.offset >= 0) {
-      OffsetEstimate offset;
-      offset.drop = term.drop;
-      offset.channel = term.channel;
-      offset.value = u[term.offset] * term.sigma;
-      offset.standard_error = std::sqrt(result.covariance(term.offset, term.offset));
-      result.offsets.push_back(offset);
-    }
+  internal::CollectNuisanceEstimates(problem, setup, u, final_results, &result);
   for (std::size_t a = 0; a < P; ++a)
     for (std::size_t b = a + 1; b < P; ++b) {
       const double c = result.correlation(a, b);
@@ -500,9 +488,6 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
     summary_entry.normalized_rms = Rms(final_residuals.segment(term.first, n));
     summary_entry.rms = term.sigma * summary_entry.normalized_rms;
     result.residuals.push_back(summary_entry);
-    if (term.offset >= 0)
-      for (auto& offset : result.offsets)
-        if (offset.drop == term.drop && offset.channel == term.channel) offset.unit = summary_entry.unit;
   }
   for (const FeatureTerm& term : setup.features) {
     ResidualSummary summary_entry;
@@ -613,6 +598,12 @@ std::string CalibrationResult::BriefReport() const {
   for (const auto& o : offsets)
     out << "  offset " << o.channel << " (drop " << o.drop << ") " << Num(o.value, 4) << " +- "
         << Num(o.standard_error, 3) << " " << o.unit << "\n";
+  for (const auto& g : gains)
+    out << "  gain " << g.channel << " " << Num(g.value, 5) << " +- " << Num(g.standard_error, 3) << "\n";
+  for (const auto& t : time_offsets)
+    out << "  time offset (drop " << t.drop << (t.drop_name.empty() ? "" : " '" + t.drop_name + "'") << ") "
+        << Num(1e3 * t.value, 4) << " +- " << Num(1e3 * t.standard_error, 3) << " ms"
+        << (t.at_bound ? "  [on its bound]" : "") << "\n";
   // correlations: every pair of parameters; pairs with an offset only when |correlation| > 0.5
   const auto n_parameters = static_cast<Eigen::Index>(estimates.size());
   std::string pairs;

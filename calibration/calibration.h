@@ -61,6 +61,25 @@ struct OffsetEstimate {
   double standard_error = 0;  // [channel unit]
 };
 
+// A fitted sensor gain (TimeSeriesResidual::estimate_gain): the channel's sensor reads value * simulated (+ offset),
+// in every drop.
+struct GainEstimate {
+  std::string channel;
+  double value = 1;           // [-]
+  double standard_error = 0;  // [-]
+};
+
+// A fitted time offset of a drop's recording (MeasuredDrop::estimate_time_offset): its sample at recording time
+// t is the simulation at t + value (a trigger delay > 0: the recording started after the release).
+struct TimeOffsetEstimate {
+  std::size_t drop = 0;
+  std::string drop_name;
+  double value = 0;           // [s]
+  double standard_error = 0;  // [s]
+  double bound = 0;           // [s] |value| <= bound
+  bool at_bound = false;      // on the bound: the standard error assumes an interior minimum; widen the bound
+};
+
 // RMS of simulated - measured for one residual term of one drop.
 struct ResidualSummary {
   std::size_t drop = 0;
@@ -118,10 +137,14 @@ struct CalibrationResult {
   std::string ceres_message;      // Ceres' own reason
   std::vector<ParameterEstimate> estimates;  // in the order of CalibrationProblem::parameters
   std::vector<OffsetEstimate> offsets;
-  // [-] over the parameters, then the offsets (labels in correlation_labels); NaN where not identifiable
+  std::vector<GainEstimate> gains;
+  std::vector<TimeOffsetEstimate> time_offsets;
+  // [-] over the parameters, then the nuisance parameters: offsets, gains, time offsets (labels in
+  // correlation_labels); NaN where not identifiable
   Eigen::MatrixXd correlation;
   std::vector<std::string> correlation_labels;
-  Eigen::MatrixXd covariance;  // [SI] of the estimates (parameters, then offsets), through the log mapping
+  // [SI] of the estimates (parameters, then offsets, gains, time offsets), through the log mapping
+  Eigen::MatrixXd covariance;
   Eigen::VectorXd singular_values;  // [-] of the normalized Jacobian in fitted coordinates, descending
   bool identifiable = true;         // false when any warning below is about identifiability
   std::vector<std::string> warnings;  // identifiability, estimates on bounds, failed simulations, dof
@@ -129,7 +152,7 @@ struct CalibrationResult {
   double initial_cost = 0;  // [-]
   double final_cost = 0;    // [-]
   std::size_t residual_count = 0;
-  std::size_t fitted_count = 0;    // parameters plus offsets
+  std::size_t fitted_count = 0;    // parameters plus nuisance parameters (offsets, gains, time offsets)
   double residual_variance = 0;    // [-] s^2 = 2 cost / (N - p): the factor on (J^T J)^-1 (1 = sigmas match)
   std::vector<ResidualSummary> residuals;
   std::vector<FeatureComparison> features;

@@ -10,6 +10,7 @@
 
 #include <Eigen/Dense>
 
+#include "calibration/nuisance.h"
 #include "core/parallel_for.h"
 
 namespace tdb::calibration::internal {
@@ -50,7 +51,7 @@ SimulationOutcome Evaluator::Run(std::size_t d, const std::vector<double>& u) co
     if (BuildModel(d, u.data(), &model, &why)) {
       auto result = std::make_shared<SimulationResult>(Simulate(model, setup_.drops[d].options));
       if (result->ok()) {
-        outcome.residuals = Residuals(d, result->series, &why);
+        outcome.residuals = Residuals(d, result->series, setup_.TimeOffset(d, u), &why);
         outcome.ok = why.empty();
         outcome.result = std::move(result);
       } else {
@@ -73,7 +74,8 @@ SimulationOutcome Evaluator::Run(std::size_t d, const std::vector<double>& u) co
   return outcome;
 }
 
-std::vector<double> Evaluator::Residuals(std::size_t d, const TimeSeries& series, std::string* why) const {
+std::vector<double> Evaluator::Residuals(std::size_t d, const TimeSeries& series, double time_offset,
+                                         std::string* why) const {
   const DropSetup& drop = setup_.drops[d];
   std::vector<double> r(drop.count, 0.0);
   const Channel* time = series.Find("t");
@@ -85,21 +87,31 @@ std::vector<double> Evaluator::Residuals(std::size_t d, const TimeSeries& series
       return {};
     }
     const double end = time->values.back();
+    // a drop with a fitted time offset is read smoothly in t (calibration/nuisance.h), the others linearly
+    const bool smooth = drop.time_offset >= 0;
     for (std::size_t i = 0; i < term.times.size(); ++i) {
-      if (term.times[i] > end + 1e-12) {
-        *why = "the simulation ended at " + Num(end) + " s, before the measured time " + Num(term.times[i]);
+      // the recording's time t is the simulation's t + time_offset (held at the initial value before t = 0)
+      const double t = term.times[i] + time_offset;
+      if (t > end + 1e-12) {
+        *why = "the simulation ended at " + Num(end) + " s, before the measured time " + Num(t);
         return {};
       }
-      const double simulated = InterpolateLinear(time->values, channel->values, term.times[i]);
+      const double simulated = smooth ? InterpolateSmooth(time->values, channel->values, t)
+                                      : InterpolateLinear(time->values, channel->values, t);
       r[term.first - drop.first + i] = (simulated - term.measured[i]) / term.sigma;
     }
   }
   for (std::size_t index : drop.features) {
     const FeatureTerm& term = setup_.features[index];
+    // the window on the simulation's clock; event times back on the recording's
+    FeatureTerm shifted = term;
+    shifted.t_begin += time_offset;
+    shifted.t_end += time_offset;
+    const double shift = IsEventTime(term.kind) ? time_offset : 0.0;
     const std::vector<double> simulated =
-        ExtractFeature(term, term.measured.size(), SimulatedGetter(series), true);
+        ExtractFeature(shifted, term.measured.size(), SimulatedGetter(series), true);
     for (std::size_t i = 0; i < term.measured.size(); ++i)
-      r[term.first - drop.first + i] = (simulated[i] - term.measured[i]) / term.sigma;
+      r[term.first - drop.first + i] = (simulated[i] - shift - term.measured[i]) / term.sigma;
   }
   for (double value : r)
     if (!std::isfinite(value)) {
@@ -127,7 +139,7 @@ DropsCostFunction::DropsCostFunction(const CalibrationProblem& problem, const Se
                   const Evaluator& evaluator)
     : problem_(problem), setup_(setup), options_(options), evaluator_(evaluator) {
   set_num_residuals(static_cast<int>(setup.residuals));
-  mutable_parameter_block_sizes()->push_back(static_cast<int>(setup.parameters + setup.offsets));
+  mutable_parameter_block_sizes()->push_back(static_cast<int>(setup.parameters + setup.nuisances()));
   if (options.loss == RobustLoss::kHuber) loss_ = std::make_unique<ceres::HuberLoss>(options.loss_scale);
   if (options.loss == RobustLoss::kCauchy) loss_ = std::make_unique<ceres::CauchyLoss>(options.loss_scale);
 }
@@ -157,16 +169,15 @@ const CachedPoint* DropsCostFunction::Point(const std::vector<double>& u, bool w
 }
 
 bool DropsCostFunction::EvaluateImpl(const double* x, double* residuals, double* jacobian) const {
-  const std::size_t p = setup_.parameters, q = setup_.offsets, n = setup_.residuals;
-  std::vector<double> u(x, x + p);
+  const std::size_t p = setup_.parameters, q = setup_.nuisances(), n = setup_.residuals;
+  const std::vector<double> u = setup_.SimulationKey(x);  // model coordinates and time offsets
   std::lock_guard<std::mutex> lock(mutex_);
   const CachedPoint* point = PointLocked(u, jacobian != nullptr);
   if (!point) return false;
-  // offsets: r += b / sigma, with the offset coordinate u_b = b / sigma
-  Eigen::VectorXd r = point->residuals;
-  for (const SeriesTerm& term : setup_.series)
-    if (term.offset >= 0)
-      r.segment(term.first, term.times.size()).array() += x[term.offset];
+  // offsets, gains, and the time offsets' columns (calibration/nuisance.h)
+  Eigen::VectorXd r;
+  Eigen::MatrixXd full_jacobian;
+  ApplyNuisances(setup_, *point, x, &r, jacobian ? &full_jacobian : nullptr);
   // robust loss per residual
   Eigen::VectorXd factor = Eigen::VectorXd::Ones(n);
   if (loss_) {
@@ -183,11 +194,7 @@ bool DropsCostFunction::EvaluateImpl(const double* x, double* residuals, double*
   if (jacobian) {
     Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(
         jacobian, static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(p + q));
-    J.setZero();
-    J.leftCols(p) = point->jacobian;
-    for (const SeriesTerm& term : setup_.series)
-      if (term.offset >= 0) J.block(term.first, term.offset, term.times.size(), 1).setOnes();
-    J = factor.asDiagonal() * J;
+    J = factor.asDiagonal() * full_jacobian;
     last_residuals_ = r;
     last_jacobian_ = J;
   }

@@ -39,11 +39,13 @@ class Evaluator {
   // The model of drop d at model coordinates u (p entries): base model, scenario, fitted values. False with
   // the reason when a setter throws.
   bool BuildModel(std::size_t d, const double* u, ModelParameters* model, std::string* why) const;
-  // Simulates drop d at u and computes its raw residuals. Never throws.
+  // Simulates drop d at u (a simulation key: model coordinates, then time offsets; Setup::SimulationKey) and
+  // computes its raw residuals. Never throws.
   SimulationOutcome Run(std::size_t d, const std::vector<double>& u) const;
-  // Raw normalized residuals (simulated - measured) / sigma of drop d, without offsets; empty with `why` set
-  // when a channel is not simulated or the run ended too early.
-  std::vector<double> Residuals(std::size_t d, const TimeSeries& series, std::string* why) const;
+  // Raw normalized residuals (simulated - measured) / sigma of drop d, without offsets and gains, read at the
+  // drop's time offset `time_offset` [s] (the series at t + time_offset, event times - time_offset, feature
+  // windows shifted); empty with `why` set when a channel is not simulated or the run ended too early.
+  std::vector<double> Residuals(std::size_t d, const TimeSeries& series, double time_offset, std::string* why) const;
 
   int threads() const { return threads_; }
   long simulations() const { return simulations_; }
@@ -65,7 +67,7 @@ class Evaluator {
 // One evaluated point in model coordinates: the centre simulations, raw residuals, and (when asked) the raw
 // Jacobian with respect to the model coordinates.
 struct CachedPoint {
-  std::vector<double> u;                                         // model coordinates (p)
+  std::vector<double> u;  // the simulation key: model coordinates (p), then time offsets (Setup::SimulationKey)
   std::vector<std::shared_ptr<const SimulationResult>> results;  // per drop
   Eigen::VectorXd residuals;                                     // raw, without offsets
   Eigen::MatrixXd jacobian;  // raw d r / d u (N x p); empty until asked

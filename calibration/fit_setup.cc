@@ -138,6 +138,20 @@ ChannelGetter SimulatedGetter(const TimeSeries& series) {
   };
 }
 
+std::vector<double> Setup::SimulationKey(const double* x) const {
+  std::vector<double> key(x, x + parameters);
+  const std::size_t first = parameters + offsets + gains;
+  key.insert(key.end(), x + first, x + first + time_offsets);
+  return key;
+}
+
+double Setup::TimeOffset(std::size_t d, const std::vector<double>& key) const {
+  const DropSetup& drop = drops[d];
+  if (drop.time_offset < 0) return 0;
+  const std::size_t at = static_cast<std::size_t>(drop.time_offset) - offsets - gains;
+  return at < key.size() ? key[at] * drop.time_offset_bound : 0.0;
+}
+
 bool BuildSetup(const CalibrationProblem& problem, const CalibrationOptions& options, Setup* setup,
                 std::string* why) {
   std::ostringstream error;
@@ -170,16 +184,20 @@ bool BuildSetup(const CalibrationProblem& problem, const CalibrationOptions& opt
       term.drop = d;
       term.channel = spec.channel;
       term.sigma = spec.sigma;
-      const double end = std::min(spec.t_end, drop.options.duration);
+      // the drop's own window, when the term lists one
+      double begin = spec.t_begin, end = spec.t_end;
+      for (const TimeSeriesResidual::DropWindow& window : spec.windows)
+        if (window.drop == d) begin = window.t_begin, end = window.t_end;
+      end = std::min(end, drop.options.duration);
       for (std::size_t i = 0; i < channel->times.size(); ++i) {
         const double t = channel->times[i];
-        if (t < spec.t_begin || t > end || t < 0) continue;
+        if (t < begin || t > end || t < 0) continue;
         term.times.push_back(t);
         term.measured.push_back(channel->values[i]);
       }
       if (term.times.empty()) {
         error << "time_series[" << k << "] '" << spec.channel << "': " << drop.Label(d)
-              << " has no measured samples in [" << spec.t_begin << ", " << end << "] s (its samples span ["
+              << " has no measured samples in [" << begin << ", " << end << "] s (its samples span ["
               << channel->times.front() << ", " << channel->times.back() << "] s, duration "
               << drop.options.duration << " s)";
         *why = error.str();
@@ -276,12 +294,29 @@ bool BuildSetup(const CalibrationProblem& problem, const CalibrationOptions& opt
       *why = error.str();
       return false;
     }
-    // simulate no further than the residuals read (plus two output intervals for the interpolation)
+    // simulate no further than the residuals read (plus two output intervals for the interpolation), and the
+    // time offset's bound beyond: a recording that lags the simulation reads it up to t_end + bound
     const double end = needed_end + 2 * drop.options.output_interval;
     if (end < drop_setup.options.duration) drop_setup.options.duration = end;
+    if (drop.estimate_time_offset) {
+      drop_setup.time_offset_bound = drop.time_offset_bound;
+      drop_setup.options.duration += drop.time_offset_bound;
+    }
     drop_setup.options.output_interval = std::min(drop_setup.options.output_interval, drop_setup.options.duration);
   }
   setup->offsets = offset_index - problem.parameters.size();
+  // the gains, one per channel in the order of first use; then the time offsets, one per drop
+  for (SeriesTerm& term : setup->series) {
+    if (!problem.time_series[term.source].estimate_gain) continue;
+    const auto found = std::find(setup->gain_channels.begin(), setup->gain_channels.end(), term.channel);
+    term.gain = static_cast<int>(offset_index + static_cast<std::size_t>(found - setup->gain_channels.begin()));
+    if (found == setup->gain_channels.end()) setup->gain_channels.push_back(term.channel);
+  }
+  setup->gains = setup->gain_channels.size();
+  offset_index += setup->gains;
+  for (std::size_t d = 0; d < n_drops; ++d)
+    if (problem.drops[d].estimate_time_offset) setup->drops[d].time_offset = static_cast<int>(offset_index++);
+  setup->time_offsets = offset_index - problem.parameters.size() - setup->offsets - setup->gains;
   return true;
 }
 

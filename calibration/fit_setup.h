@@ -29,14 +29,16 @@ double FittedUpper(const FittedParameter& p);                 // +inf when unbou
 // "ln(contact.kappa)" or "contact.kappa/0.1", for directions in fitted coordinates
 std::string CoordinateLabel(const FittedParameter& p);
 
-// One time-series residual term of one drop: (simulated + offset - measured) / sigma at each sample.
+// One time-series residual term of one drop: (gain simulated(t + time offset) + offset - measured) / sigma at
+// each sample.
 struct SeriesTerm {
   std::size_t source = 0;  // index in CalibrationProblem::time_series
   std::size_t drop = 0;
   std::string channel;
   double sigma = 1;
-  std::vector<double> times, measured;  // the measured samples inside the window
+  std::vector<double> times, measured;  // the measured samples inside the window (the recording's clock)
   int offset = -1;                      // index of the offset coordinate in the fitted vector, or -1
+  int gain = -1;                        // index of its channel's gain coordinate, or -1
   std::size_t first = 0;                // its first residual
 };
 
@@ -54,18 +56,33 @@ struct FeatureTerm {
 };
 
 struct DropSetup {
-  SimulationOptions options;  // relative tolerance overridden, duration shortened to what the residuals read
+  // relative tolerance overridden, duration shortened to what the residuals read (plus the time-offset bound)
+  SimulationOptions options;
   std::size_t first = 0, count = 0;           // its residuals: [first, first + count)
   std::vector<std::size_t> series, features;  // indices into Setup::series / Setup::features
+  int time_offset = -1;            // index of its time-offset coordinate in the fitted vector, or -1
+  double time_offset_bound = 0;    // [s] the coordinate is delta / bound, in [-1, 1]
 };
 
+// The fitted vector: the p model coordinates, then the nuisance coordinates: the sensor offsets (b / sigma, one
+// per series term that fits one), the gains (g - 1, one per channel), the time offsets (delta / bound, one per
+// drop). The simulations depend on the model coordinates and the time offsets (a drop's residuals are read at
+// shifted times), the rest is applied to their residuals (calibration/nuisance.h).
 struct Setup {
   std::vector<SeriesTerm> series;
   std::vector<FeatureTerm> features;
   std::vector<DropSetup> drops;
-  std::size_t residuals = 0;   // N
-  std::size_t parameters = 0;  // model parameters p (fitted coordinates 0 .. p-1)
-  std::size_t offsets = 0;     // offset coordinates q (p .. p+q-1)
+  std::size_t residuals = 0;     // N
+  std::size_t parameters = 0;    // model parameters p (fitted coordinates 0 .. p-1)
+  std::size_t offsets = 0;       // sensor offset coordinates (from p)
+  std::size_t gains = 0;         // gain coordinates (from p + offsets)
+  std::size_t time_offsets = 0;  // time-offset coordinates (from p + offsets + gains)
+  std::vector<std::string> gain_channels;  // the channel of each gain coordinate
+  std::size_t nuisances() const { return offsets + gains + time_offsets; }
+  // The coordinates a simulation depends on, the cache key of an evaluated point: x[0, p) and the time offsets.
+  std::vector<double> SimulationKey(const double* x) const;
+  // [s] drop d's time offset at a simulation key (0 when not fitted).
+  double TimeOffset(std::size_t d, const std::vector<double>& key) const;
 };
 
 // Resolves the residual terms against the drops (expanding kEveryDrop, clipping windows, numbering residuals

@@ -31,6 +31,13 @@ struct MeasuredDrop {
   // overrides `relative_tolerance` (CalibrationOptions::relative_tolerance) unless told not to.
   SimulationOptions options;
   std::vector<MeasuredChannel> channels;
+  // Fit a time offset delta of the recording's clock against the simulation's (a trigger delay): every
+  // time-series sample at recording time t is compared with the simulation at t + delta, and event-time features
+  // (first impact, bounce times) with the simulated time - delta. A nuisance parameter with the analytic
+  // derivative simulated'(t + delta), |delta| <= time_offset_bound; the drop is simulated the bound longer. Before
+  // t = 0 the simulation holds its initial value (the rotor is levitated until the release).
+  bool estimate_time_offset = false;
+  double time_offset_bound = 2e-3;  // [s] > 0, below the drop's duration
 
   // The channel named `name`, or nullptr.
   const MeasuredChannel* Find(const std::string& name) const;

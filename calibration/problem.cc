@@ -100,6 +100,11 @@ bool CalibrationProblem::IsValid(std::string* why) const {
       if (!channel_names.insert(channel.name).second)
         return out << drop.Label(d) << ": channel '" << channel.name << "' appears twice", fail();
     }
+    if (drop.estimate_time_offset &&
+        !(drop.time_offset_bound > 0 && drop.time_offset_bound < drop.options.duration))
+      return out << drop.Label(d) << ": time_offset_bound " << drop.time_offset_bound
+                 << " s must be > 0 and below the drop's duration " << drop.options.duration << " s",
+             fail();
   }
   if (time_series.empty() && features.empty()) return out << "no residual term (time_series or features)", fail();
   for (std::size_t k = 0; k < time_series.size(); ++k) {
@@ -112,6 +117,28 @@ bool CalibrationProblem::IsValid(std::string* why) const {
       return out << "sigma " << term.sigma << " must be > 0 and finite", fail();
     if (std::isnan(term.t_begin) || std::isnan(term.t_end) || !(term.t_end > term.t_begin))
       return out << "window [" << term.t_begin << ", " << term.t_end << "] s needs t_end > t_begin", fail();
+    std::set<std::size_t> windowed;
+    for (const TimeSeriesResidual::DropWindow& window : term.windows) {
+      if (window.drop >= drops.size())
+        return out << "windows: drop " << window.drop << " does not exist (" << drops.size() << " drops)", fail();
+      if (term.drop != kEveryDrop && window.drop != term.drop)
+        return out << "windows: " << drops[window.drop].Label(window.drop) << " is not the term's drop "
+                   << term.drop,
+               fail();
+      if (!windowed.insert(window.drop).second)
+        return out << "windows: " << drops[window.drop].Label(window.drop) << " has two windows", fail();
+      if (std::isnan(window.t_begin) || std::isnan(window.t_end) || !(window.t_end > window.t_begin))
+        return out << "windows: " << drops[window.drop].Label(window.drop) << ": [" << window.t_begin << ", "
+                   << window.t_end << "] s needs t_end > t_begin",
+               fail();
+    }
+    // one sensor, one gain: every term of a channel fits it or none does
+    for (std::size_t other = 0; other < k; ++other)
+      if (time_series[other].channel == term.channel && time_series[other].estimate_gain != term.estimate_gain)
+        return out << "estimate_gain " << (term.estimate_gain ? "true" : "false") << " but time_series[" << other
+                   << "] of the same channel says " << (term.estimate_gain ? "false" : "true")
+                   << ": a channel's gain is one per sensor, shared by all its terms",
+               fail();
     out.str("");
   }
   for (std::size_t k = 0; k < features.size(); ++k) {

@@ -50,6 +50,20 @@ struct TimeSeriesResidual {
   // Fit a constant sensor offset b per drop as a nuisance parameter: r = (simulated + b - measured) / sigma.
   // Its derivative is analytic (no extra simulation). For a residual bias the offset removal missed.
   bool estimate_offset = false;
+  // Fit a sensor gain g (the sensor reads g * simulated + b): r = (g simulated + b - measured) / sigma, with the
+  // analytic derivative simulated / sigma. One gain per channel, shared by every drop and every term of that
+  // channel (which must all set it): a gain error is the sensitivity of the transducer and its conditioning, the
+  // same in every drop recorded with it; a gain per drop would also absorb the drop-to-drop changes of amplitude
+  // (peak force against clearance) that identify the stiffnesses.
+  bool estimate_gain = false;
+  // Windows per drop: drop `drop` reads [t_begin, t_end] instead of the term's own window (the drops not listed
+  // keep it). Each drop at most once; with a term of one drop (`drop` set) only that drop.
+  struct DropWindow {
+    std::size_t drop = 0;      // index into CalibrationProblem::drops
+    double t_begin = 0;        // [s]
+    double t_end = kInfinity;  // [s] > t_begin; clipped to the drop's duration
+  };
+  std::vector<DropWindow> windows;
 };
 
 // A feature of the drop (features.h for the definitions) against its measured value.

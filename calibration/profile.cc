@@ -17,6 +17,7 @@
 #include "calibration/calibration.h"
 #include "calibration/fit_evaluation.h"
 #include "calibration/fit_setup.h"
+#include "calibration/nuisance.h"
 
 namespace tdb::calibration {
 
@@ -133,6 +134,7 @@ class SideProfiler {
         if (std::isfinite(lo)) ceres_problem.SetParameterLowerBound(u->data(), static_cast<int>(k), lo);
         if (std::isfinite(hi)) ceres_problem.SetParameterUpperBound(u->data(), static_cast<int>(k), hi);
       }
+      SetNuisanceBounds(setup_, u->data(), &ceres_problem);
       ceres::Solver::Options solver_options;
       solver_options.minimizer_type = ceres::TRUST_REGION;
       solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;

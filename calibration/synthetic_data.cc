@@ -43,6 +43,8 @@ bool SyntheticDropOptions::IsValid(std::string* why) const {
     out << "t_begin " << t_begin << " s must be >= 0";
   else if (!(t_end > t_begin))
     out << "t_end " << t_end << " s must be > t_begin " << t_begin << " s";
+  else if (!std::isfinite(trigger_delay))
+    out << "trigger_delay " << trigger_delay << " s is not finite";
   else if (channels.empty())
     out << "no channels to sample";
   for (std::size_t k = 0; k < channels.size() && out.tellp() == 0; ++k) {
@@ -54,6 +56,8 @@ bool SyntheticDropOptions::IsValid(std::string* why) const {
     else if (!std::isfinite(channels[k].bias))
       out << "channels[" << k << "] '" << channels[k].name << "': bias " << channels[k].bias
           << " is not finite";
+    else if (!(channels[k].gain > 0) || !std::isfinite(channels[k].gain))
+      out << "channels[" << k << "] '" << channels[k].name << "': gain " << channels[k].gain << " must be > 0";
   }
   if (out.tellp() == 0) return true;
   if (why) *why = out.str();
@@ -75,8 +79,8 @@ SyntheticDropResult GenerateSyntheticDrop(const ModelParameters& truth, const Si
   }
   result.drop.options = options;
   const std::vector<double>& t = simulation.series.Values("t");
-  // sample times t_begin + k / rate up to t_end (within the simulated run)
-  const double end = std::min(synthetic.t_end, t.back());
+  // sample times t_begin + k / rate up to t_end (within the simulated run, read trigger_delay later)
+  const double end = std::min(synthetic.t_end, t.back() - std::max(synthetic.trigger_delay, 0.0));
   std::vector<double> times;
   for (long k = 0;; ++k) {
     const double time = synthetic.t_begin + static_cast<double>(k) / synthetic.sample_rate;
@@ -96,9 +100,9 @@ SyntheticDropResult GenerateSyntheticDrop(const ModelParameters& truth, const Si
     }
     MeasuredChannel clean{spec.name, times, {}}, noisy{spec.name, times, {}};
     for (double time : times) {
-      const double value = InterpolateLinear(t, channel->values, time);
+      const double value = InterpolateLinear(t, channel->values, time + synthetic.trigger_delay);
       clean.values.push_back(value);
-      noisy.values.push_back(value + spec.bias + spec.noise_sigma * noise.Next());
+      noisy.values.push_back(spec.gain * value + spec.bias + spec.noise_sigma * noise.Next());
     }
     result.clean.push_back(std::move(clean));
     result.drop.channels.push_back(std::move(noisy));
