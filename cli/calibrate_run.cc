@@ -94,6 +94,19 @@ std::string SummaryJson(const Study& study, const cal::CalibrationResult& result
                             {"unit", o.unit},
                             {"value", JsonNumber(o.value)},
                             {"standard_error", JsonNumber(o.standard_error)}});
+  c["gains"] = nlohmann::ordered_json::array();
+  for (const cal::GainEstimate& g : result.gains)
+    c["gains"].push_back(
+        {{"channel", g.channel}, {"value", JsonNumber(g.value)}, {"standard_error", JsonNumber(g.standard_error)}});
+  c["time_offsets"] = nlohmann::ordered_json::array();
+  for (const cal::TimeOffsetEstimate& t : result.time_offsets)
+    c["time_offsets"].push_back({{"drop", t.drop},
+                                 {"drop_name", t.drop_name},
+                                 {"unit", "s"},
+                                 {"value", JsonNumber(t.value)},
+                                 {"standard_error", JsonNumber(t.standard_error)},
+                                 {"bound", JsonNumber(t.bound)},
+                                 {"at_bound", t.at_bound}});
   nlohmann::ordered_json matrix = nlohmann::ordered_json::array();
   for (Eigen::Index i = 0; i < result.correlation.rows(); ++i) {
     nlohmann::ordered_json row = nlohmann::ordered_json::array();

@@ -41,7 +41,8 @@ std::string DropLabel(const CalibrateDrop& drop, std::size_t index) {
 }
 
 CalibrateDrop ReadDrop(const YamlNode& node, const std::filesystem::path& folder, const StudyParameters& base) {
-  CheckKeys(node, {"file", "set", "columns", "duration", "name"}, {"file", "columns"});
+  CheckKeys(node, {"file", "set", "columns", "duration", "name", "estimate_time_offset", "time_offset_bound"},
+            {"file", "columns"});
   CalibrateDrop drop;
   std::filesystem::path file = Text(node.Get("file"));
   if (file.is_relative()) file = folder / file;
@@ -103,6 +104,13 @@ CalibrateDrop ReadDrop(const YamlNode& node, const std::filesystem::path& folder
     drop.name = Text(*name);
     if (drop.name.empty()) name->Fail("must not be empty: the drop's name in messages, summary.json and the report");
   }
+  // the recording's trigger delay, fitted within +- the bound (checked against the drop's length below)
+  if (const YamlNode* estimate = node.Find("estimate_time_offset")) drop.estimate_time_offset = Bool(*estimate);
+  if (const YamlNode* bound = node.Find("time_offset_bound")) {
+    if (!drop.estimate_time_offset)
+      bound->Fail("is given but estimate_time_offset is not true: the bound limits a fitted time offset");
+    drop.time_offset_bound = Quantity(*bound, Dimension::kTime, Positive());
+  }
   return drop;
 }
 
@@ -146,6 +154,16 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
   if (!drops.IsSequence() || drops.size() == 0)
     drops.Fail(fmt::format("expected a list of one or more drops, got {}", Describe(drops)));
   for (const YamlNode& drop : drops.children) definition->drops.push_back(ReadDrop(drop, folder, base));
+  for (std::size_t i = 0; i < definition->drops.size(); ++i) {
+    // drop: and windows: name a drop by its name or its index: a name must not be another drop's index
+    const std::string& name = definition->drops[i].name;
+    if (!name.empty() && name.size() < 10 &&
+        std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; }) &&
+        std::stoul(name) < definition->drops.size() && std::stoul(name) != i)
+      drops.children[i].Get("name").Fail(
+          fmt::format("'{}' is the index of drop {}: a drop's name must not be another drop's index", name,
+                      std::stoul(name)));
+  }
   for (std::size_t i = 0; i < definition->drops.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (!definition->drops[i].name.empty() && definition->drops[i].name == definition->drops[j].name)
@@ -195,13 +213,27 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
     definition->parameters.push_back(parameter);
   }
 
+  // a drop by its name (drops[].name) or its index; `node` is the value (drop:) or the key (windows:) naming it
+  std::vector<std::string> drop_names;
+  for (const CalibrateDrop& drop : definition->drops)
+    if (!drop.name.empty()) drop_names.push_back(drop.name);
+  auto find_drop = [&](const std::string& text, const Location& where, const std::string& key) -> std::size_t {
+    for (std::size_t d = 0; d < definition->drops.size(); ++d)
+      if (!definition->drops[d].name.empty() && definition->drops[d].name == text) return d;
+    const bool digits = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+    if (digits && text.size() < 10 && std::stoul(text) < definition->drops.size()) return std::stoul(text);
+    const std::string suggestion = ClosestName(text, drop_names);
+    Fail(where, key,
+         fmt::format("'{}' is no drop;{} a drop is named by its name ({}) or its index, 0 to {}", text,
+                     suggestion.empty() ? "" : fmt::format(" did you mean '{}'?", suggestion),
+                     drop_names.empty() ? std::string("no drop has one") : Join(drop_names),
+                     definition->drops.size() - 1));
+  };
   auto read_drop_index = [&](const YamlNode& entry) -> std::size_t {
     const YamlNode* drop = entry.Find("drop");
     if (!drop) return cal::kEveryDrop;
-    const long index = Integer(*drop, 0);
-    if (static_cast<std::size_t>(index) >= definition->drops.size())
-      drop->Fail(fmt::format("is the index of a drop, 0 to {}; got {}", definition->drops.size() - 1, index));
-    return static_cast<std::size_t>(index);
+    if (!drop->IsScalar()) drop->Fail(fmt::format("expected a drop's name or index, got {}", Describe(*drop)));
+    return find_drop(drop->text, drop->where, drop->key);
   };
   // A window end must lie within the simulated length of every drop it reads (the drop's duration, by default
   // its recording's length): beyond it the simulation has no samples, and clipping it silently would hide a typo.
@@ -231,10 +263,44 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
                                FormatNumber(1e3 * length), d));
     }
   };
+  // windows: {DROP: [from, until], ...}: the drops listed read their own window instead of the entry's
+  auto read_windows = [&](const YamlNode& windows, cal::TimeSeriesResidual* residual) {
+    if (!windows.IsMap() || windows.size() == 0)
+      windows.Fail(fmt::format("expected a map drop -> [from, until], e.g. {{ca02: [0 ms, 40 ms], 1: [5 ms, 60 ms]}}; "
+                               "got {}",
+                               Describe(windows)));
+    for (const YamlNode& entry : windows.children) {
+      const std::size_t d = find_drop(entry.name, entry.key_where, entry.key);
+      const CalibrateDrop& drop = definition->drops[d];
+      for (const cal::TimeSeriesResidual::DropWindow& earlier : residual->windows)
+        if (earlier.drop == d)
+          Fail(entry.key_where, entry.key, fmt::format("names drop {} a second time", DropLabel(drop, d)));
+      if (residual->drop != cal::kEveryDrop && residual->drop != d)
+        Fail(entry.key_where, entry.key,
+             fmt::format("is drop {}, but the entry reads only drop {} (drop:)", DropLabel(drop, d),
+                         DropLabel(definition->drops[residual->drop], residual->drop)));
+      if (std::none_of(drop.channels.begin(), drop.channels.end(),
+                       [&](const ColumnMap& map) { return map.channel == residual->channel; }))
+        Fail(entry.key_where, entry.key,
+             fmt::format("drop {} records no '{}' (drops[{}].columns)", DropLabel(drop, d), residual->channel, d));
+      if (!entry.IsSequence() || entry.size() != 2)
+        entry.Fail(fmt::format("expected [from, until], e.g. [0 ms, 40 ms]; got {}", Describe(entry)));
+      cal::TimeSeriesResidual::DropWindow window;
+      window.drop = d;
+      window.t_begin = Quantity(entry[0], Dimension::kTime);
+      window.t_end = Quantity(entry[1], Dimension::kTime, Positive());
+      if (!(window.t_end > window.t_begin))
+        entry[1].Fail(fmt::format("is {} ms, not after from = {} ms: the window is reversed or empty",
+                                  FormatNumber(1e3 * window.t_end), FormatNumber(1e3 * window.t_begin)));
+      window_ends.push_back({&entry[1], window.t_end, d, residual->channel});
+      residual->windows.push_back(window);
+    }
+  };
   if (const YamlNode* series = section.Find("time_series")) {
     if (!series->IsSequence()) series->Fail(fmt::format("expected a list, got {}", Describe(*series)));
     for (const YamlNode& s : series->children) {
-      CheckKeys(s, {"channel", "sigma", "from", "until", "estimate_offset", "drop"}, {"channel", "sigma"});
+      CheckKeys(s, {"channel", "sigma", "from", "until", "estimate_offset", "estimate_gain", "drop", "windows"},
+                {"channel", "sigma"});
       cal::TimeSeriesResidual residual;
       const YamlNode& channel = s.Get("channel");
       residual.channel = Text(channel);
@@ -254,6 +320,8 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
         window_ends.push_back({until, residual.t_end, residual.drop, residual.channel});
       }
       if (const YamlNode* estimate = s.Find("estimate_offset")) residual.estimate_offset = Bool(*estimate);
+      if (const YamlNode* estimate = s.Find("estimate_gain")) residual.estimate_gain = Bool(*estimate);
+      if (const YamlNode* windows = s.Find("windows")) read_windows(*windows, &residual);
       definition->time_series.push_back(residual);
     }
   }
@@ -317,6 +385,15 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
     if (drop.duration <= 0) drop.duration = drop.measured.front().times.back();
   }
   for (const WindowEnd& end : window_ends) check_window_end(*end.until, end.t_end, end.drop, end.channel);
+  for (std::size_t d = 0; d < definition->drops.size(); ++d) {
+    const CalibrateDrop& drop = definition->drops[d];
+    if (drop.estimate_time_offset && !(drop.time_offset_bound < drop.duration))
+      Fail(drops.children[d].Find("time_offset_bound") ? drops.children[d].Get("time_offset_bound").where
+                                                        : drops.children[d].where,
+           drops.children[d].key + ".time_offset_bound",
+           fmt::format("is {} ms, not below drop {}'s simulated length {} ms: a shift must leave samples to compare",
+                       FormatNumber(1e3 * drop.time_offset_bound), DropLabel(drop, d), FormatNumber(1e3 * drop.duration)));
+  }
   std::string why;
   if (!BuildCalibrationProblem(*definition, base).IsValid(&why)) Fail(section.key_where, "calibrate", why);
   if (!options.IsValid(&why)) Fail(section.key_where, "calibrate", why);

@@ -290,11 +290,23 @@ namespace cal = tdb::calibration;
 
 std::string Num(double value) { return std::isfinite(value) ? FormatNumber(value) : (value > 0 ? ".inf" : ".nan"); }
 
-std::string ResidualYaml(const std::string& head, const cal::TimeSeriesResidual& s) {
+std::string ResidualYaml(const std::string& head, const cal::TimeSeriesResidual& s,
+                         const std::vector<CalibrateDrop>& drops) {
   std::string out = fmt::format("{}{{channel: {}, sigma: {}, from: {}", head, s.channel, Num(s.sigma), Num(s.t_begin));
   if (std::isfinite(s.t_end)) out += ", until: " + Num(s.t_end);
   out += fmt::format(", estimate_offset: {}", s.estimate_offset ? "true" : "false");
+  if (s.estimate_gain) out += ", estimate_gain: true";
   if (s.drop != cal::kEveryDrop) out += fmt::format(", drop: {}", s.drop);
+  if (!s.windows.empty()) {
+    // each drop by its name, or its index when it has none (a name is never another drop's index)
+    std::string windows;
+    for (const cal::TimeSeriesResidual::DropWindow& w : s.windows) {
+      const std::string& name = w.drop < drops.size() ? drops[w.drop].name : std::string();
+      windows += fmt::format("{}{}: [{}, {}]", windows.empty() ? "" : ", ",
+                             name.empty() ? std::to_string(w.drop) : QuoteYaml(name), Num(w.t_begin), Num(w.t_end));
+    }
+    out += ", windows: {" + windows + "}";
+  }
   return out + "}\n";
 }
 
@@ -363,6 +375,8 @@ std::string CalibrateSectionYaml(const CalibrateDefinition* definition) {
       out += fmt::format("        {}: {{column: {}, unit: {}, offset: {}}}\n", map.channel, QuoteYaml(map.column),
                          QuoteYaml(map.unit), Num(map.offset_si));
     out += "      duration: " + Num(drop.duration) + "\n";
+    if (drop.estimate_time_offset)
+      out += "      estimate_time_offset: true\n      time_offset_bound: " + Num(drop.time_offset_bound) + "\n";
   }
   out += "  parameters:\n";
   for (const CalibrateParameter& p : definition->parameters) {
@@ -372,7 +386,7 @@ std::string CalibrateSectionYaml(const CalibrateDefinition* definition) {
                        readings.empty() ? "" : "  # lower, upper, initial: " + readings);
   }
   if (!definition->time_series.empty()) out += "  time_series:\n";
-  for (const cal::TimeSeriesResidual& s : definition->time_series) out += ResidualYaml("    - ", s);
+  for (const cal::TimeSeriesResidual& s : definition->time_series) out += ResidualYaml("    - ", s, definition->drops);
   if (!definition->features.empty()) out += "  features:\n";
   for (const cal::FeatureResidual& f : definition->features) out += FeatureYaml("    - ", f);
   const cal::CalibrationOptions& o = definition->options;

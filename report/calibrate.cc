@@ -144,7 +144,10 @@ const cal::TimeSeriesResidual* SeriesTerm(const CalibrateDefinition* definition,
   for (const cal::TimeSeriesResidual& term : definition->time_series) {
     if (term.channel != channel || (term.drop != cal::kEveryDrop && term.drop != drop)) continue;
     const double duration = drop < definition->drops.size() ? definition->drops[drop].duration : term.t_end;
-    if (t >= term.t_begin && t <= std::min(term.t_end, duration) && t >= 0) return &term;
+    double begin = term.t_begin, end = term.t_end;  // the drop's own window when the term lists one
+    for (const cal::TimeSeriesResidual::DropWindow& window : term.windows)
+      if (window.drop == drop) begin = window.t_begin, end = window.t_end;
+    if (t >= begin && t <= std::min(end, duration) && t >= 0) return &term;
   }
   return nullptr;
 }
@@ -221,6 +224,41 @@ std::string OffsetsHtml(const Json& c) {
   return html + "</table>\n";
 }
 
+// The gains (per channel) and time offsets (per drop) fitted with the parameters, when there are any.
+std::string GainsAndTimeOffsetsHtml(const Json& c) {
+  const Json gains = c.value("gains", Json::array()), shifts = c.value("time_offsets", Json::array());
+  if (gains.empty() && shifts.empty()) return "";
+  std::string html;
+  if (!gains.empty()) {
+    html += "<p>Sensor gains fitted with the parameters (estimate_gain), one per channel for every drop: the sensor "
+            "is taken to read gain × the model (+ its offset).</p>\n<table><tr><th>channel</th><th>gain</th>"
+            "<th>standard error</th><th>gain − 1</th></tr>\n";
+    for (const Json& g : gains) {
+      const double value = NumberOr(g, "value"), se = NumberOr(g, "standard_error");
+      html += fmt::format("<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>\n",
+                          Escape(g.value("channel", std::string())), Precise(value, se / std::abs(value)), Number(se),
+                          Percent(value - 1));
+    }
+    html += "</table>\n";
+  }
+  if (!shifts.empty()) {
+    html += "<p>Time offsets fitted per drop (estimate_time_offset): the recording's sample at time t is compared with "
+            "the model at t + offset (a trigger delay &gt; 0: the recording started after the release).</p>\n"
+            "<table><tr><th>drop</th><th>time offset</th><th>standard error</th><th>bound</th><th>flags</th></tr>\n";
+    for (const Json& t : shifts) {
+      const std::string name = t.value("drop_name", std::string());
+      const bool at_bound = t.value("at_bound", false);
+      html += fmt::format("<tr><td>{}{}</td><td class=\"num\">{} ms</td><td class=\"num\">{} ms</td>"
+                          "<td class=\"num\">± {} ms</td><td class=\"{}\">{}</td></tr>\n",
+                          t.value("drop", 0), name.empty() ? "" : " " + Escape(name), Number(NumberOr(t, "value"), 1e3),
+                          Number(NumberOr(t, "standard_error"), 1e3), Number(NumberOr(t, "bound"), 1e3),
+                          at_bound ? "review" : "note", at_bound ? "on its bound: widen time_offset_bound" : "none");
+    }
+    html += "</table>\n";
+  }
+  return html;
+}
+
 // The correlation matrix as a table, each cell tinted by its value (red positive, blue negative, the stronger
 // the darker); the fitted model parameters come first, set apart from the sensor offsets.
 std::string CorrelationHtml(const Json& c) {
@@ -256,7 +294,7 @@ std::string CorrelationHtml(const Json& c) {
   }
   html += "</table>\n<p class=\"meta\">Tint: red positive, blue negative, darker the stronger; |r| ≥ " +
           fmt::format("{}", study::kCorrelationLimit) + " is outlined. Rows 1–" + std::to_string(parameters) +
-          " are the model parameters" + (matrix.size() > parameters ? ", the rest the fitted sensor offsets." : ".") + "</p>\n";
+          " are the model parameters" + (matrix.size() > parameters ? ", the rest the fitted nuisance parameters (sensor offsets, gains, time offsets)." : ".") + "</p>\n";
   return html;
 }
 
@@ -379,7 +417,7 @@ std::string ProblemHtml(const CalibrateDefinition& d) {
     html += fmt::format("<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td>{}</td><td>{}</td></tr>\n",
                         Escape(p.key), Number(p.lower), Number(p.initial), Number(p.upper), Escape(unit), p.log_scale ? "log" : "linear");
   }
-  html += "</table>\n<h3>Residual terms</h3>\n<table><tr><th>term</th><th>drops</th><th>σ</th><th>window</th><th>sensor offset</th></tr>\n";
+  html += "</table>\n<h3>Residual terms</h3>\n<table><tr><th>term</th><th>drops</th><th>σ</th><th>window</th><th>sensor offset</th><th>gain</th></tr>\n";
   auto drops = [](std::size_t drop) { return drop == cal::kEveryDrop ? std::string("every drop") : fmt::format("drop {}", drop); };
   for (const cal::TimeSeriesResidual& s : d.time_series) {
     // the SI unit of the channel (the simulated channels: x, y, z, orbit_radius, *_force, *_speed, T_<node>)
@@ -387,13 +425,16 @@ std::string ProblemHtml(const CalibrateDefinition& d) {
                            : s.channel.find("speed") != std::string::npos                                    ? "rad/s"
                                                                                                              : "m";
     const DisplayUnit unit = DifferenceUnit(si);
-    html += fmt::format("<tr><td>time series {}</td><td>{}</td><td class=\"num\">{} {}</td><td>{} … {} ms</td><td>{}</td></tr>\n",
-                        Escape(s.channel), drops(s.drop), Shown(s.sigma, unit), unit.name, Number(s.t_begin, 1e3),
-                        std::isfinite(s.t_end) ? Number(s.t_end, 1e3) : std::string("end"), s.estimate_offset ? "fitted" : "none");
+    std::string window = fmt::format("{} … {}", Number(s.t_begin, 1e3), std::isfinite(s.t_end) ? Number(s.t_end, 1e3) + " ms" : std::string("end"));
+    for (const cal::TimeSeriesResidual::DropWindow& w : s.windows)
+      window += fmt::format("; drop {}: {} … {} ms", w.drop, Number(w.t_begin, 1e3), Number(w.t_end, 1e3));
+    html += fmt::format("<tr><td>time series {}</td><td>{}</td><td class=\"num\">{} {}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                        Escape(s.channel), drops(s.drop), Shown(s.sigma, unit), unit.name, window,
+                        s.estimate_offset ? "fitted" : "none", s.estimate_gain ? "fitted" : "1");
   }
   for (const cal::FeatureResidual& f : d.features) {
     const DisplayUnit unit = DifferenceUnit(cal::FeatureUnit(f.kind));
-    html += fmt::format("<tr><td>feature {}</td><td>{}</td><td class=\"num\">{} {}</td><td>{} … {}</td><td>–</td></tr>\n",
+    html += fmt::format("<tr><td>feature {}</td><td>{}</td><td class=\"num\">{} {}</td><td>{} … {}</td><td>–</td><td>–</td></tr>\n",
                         cal::FeatureKindName(f.kind), drops(f.drop), Shown(f.sigma, unit), unit.name,
                         f.t_begin ? Number(*f.t_begin, 1e3) + " ms" : std::string("start"),
                         f.t_end ? Number(*f.t_end, 1e3) + " ms" : std::string("end"));
@@ -683,7 +724,7 @@ KindReport CalibrateReport(const fs::path& folder, const Study& study, const Jso
     body += "<h2>Estimates</h2>\n<p>Standard errors from the Ceres covariance scaled by s²; the 95 % interval is "
             "±1.96 SE, multiplicative (× / ÷ exp(1.96 SE of ln)) for a log-scaled key. They assume independent Gaussian "
             "residuals and a model linear over the interval.</p>\n" +
-            EstimatesHtml(c, definition) + OffsetsHtml(c);
+            EstimatesHtml(c, definition) + OffsetsHtml(c) + GainsAndTimeOffsetsHtml(c);
     body += "<h2>Correlation matrix</h2>\n" + CorrelationHtml(c);
     body += "<h2>Identifiability</h2>\n" + IdentifiabilityHtml(c);
     const std::string profile_html = ProfileHtml(c.value("profile", Json::object()), &profile_svgs);

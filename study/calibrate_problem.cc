@@ -26,6 +26,8 @@ calibration::CalibrationProblem BuildCalibrationProblem(const CalibrateDefinitio
     measured.channels = drop.measured;
     measured.options = base.options;
     measured.options.duration = drop.duration;
+    measured.estimate_time_offset = drop.estimate_time_offset;
+    measured.time_offset_bound = drop.time_offset_bound;
     measured.options.output_interval = std::min(base.options.output_interval, 1e-4);
     std::vector<std::pair<const KeySpec*, double>> sets;
     for (const auto& [key, value] : drop.set)

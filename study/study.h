@@ -158,6 +158,8 @@ struct CalibrateDrop {
   ColumnMap time;
   std::vector<ColumnMap> channels;
   double duration = 0;  // [s] simulated time of the drop
+  bool estimate_time_offset = false;  // fit the recording's trigger delay (calibration/measured_drop.h)
+  double time_offset_bound = 2e-3;    // [s] its bound
   // the recording's channels in SI with the offsets removed (calibration/measured_drop.h)
   std::vector<calibration::MeasuredChannel> measured;
 };
