@@ -9,8 +9,13 @@
 //         name: ca02            # optional: the drop's name in messages, summary.json, the report (unique)
 //         duration: 60 ms       # optional: simulated time (default: the recording's last sample); every
 //                               # window (until) must end within it
+//         estimate_time_offset: true  # optional: fit the recording's trigger delay (calibration/measured_drop.h)
+//         time_offset_bound: 2 ms     # its bound (default 2 ms), below the drop's simulated length
 //     parameters: [{key: contact.kappa, lower: 0.01 s/m, upper: 1 s/m, initial: 0.3 s/m, scale: linear|log}]
 //     time_series: [{channel: z, sigma: 1 um, from: 0 s, until: 60 ms, estimate_offset: true, drop: 0}]
+//                  # also estimate_gain: true (one gain per channel, every term of the channel must say so) and
+//                  # windows: {ca02: [0 ms, 40 ms], 1: [5 ms, 60 ms]} (a drop's own window, by name or index);
+//                  # drop: takes a name too
 //     features: [{kind: first_axial_impact_time, sigma: 0.05 ms, drop: 0}]
 //     loss: {kind: none | huber | cauchy, scale: 3}
 //     max_iterations: 30

@@ -338,12 +338,16 @@ calibrate:
         axial_force: {column: Fa_kN, unit: kN}
       # name: ca02                           # optional: the drop's name in messages and the report (default: the file's)
       # duration: 60 ms                      # simulated time; default: the recording's length (its last sample)
+      # estimate_time_offset: true           # fit the recording's trigger delay (its sample at t is the model at
+      # time_offset_bound: 2 ms              #   t + delay), |delay| <= the bound (default 2 ms)
   parameters:                                # the fitted keys: any numeric model key, bounds in its units
     - {key: contact.kappa, lower: 0.01 s/m, upper: 1 s/m, initial: 0.3 s/m}
     - {key: tdb.support.axial_stiffness, lower: 1e8 N/m, upper: 1e10 N/m, initial: 3e9 N/m, scale: log}
   time_series:                               # (simulated - measured) / sigma at every sample in [from, until]
     - {channel: z, sigma: 1 um, until: 60 ms, estimate_offset: true}           # sigma: the sensor noise
     - {channel: axial_force, sigma: 200 N, until: 60 ms, estimate_offset: true}
+    # - {channel: z, sigma: 1 um, estimate_gain: true, windows: {ca02: [0 ms, 40 ms], 1: [5 ms, 60 ms]}}
+    #   estimate_gain: one gain per channel, all drops; windows: a drop's own [from, until], by name or index
   features:                                  # first_axial_impact_time, peak_axial_force, bounce_times,
     - {kind: first_axial_impact_time, sigma: 0.05 ms}   # ring_spinup_time, settled_whirl_speed, settled_orbit_radius
   loss: {kind: none}                         # none | huber | cauchy (with scale: in sigmas) against outliers

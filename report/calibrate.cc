@@ -1,14 +1,15 @@
 // The report body of a calibrate run: is the fit to be trusted, and what did it find. The run's verdicts
 // (summary.json "verdicts": convergence, residual scatter against the stated sigmas, estimates on a bound,
 // precision, correlations, identifiability, failed simulations), the estimates with standard errors and 95 %
-// intervals, the fitted sensor offsets, the correlation matrix, the run's identifiability warnings and notes,
-// measured against simulated per channel, the residuals in sigmas (and in the channel's unit), the feature
-// comparisons, the fit statistics with the cost history, what the study asks for (drops, parameters, residual
-// terms) and the inputs.
+// intervals, the fitted sensor offsets, gains and time offsets, the correlation matrix, the run's identifiability
+// warnings and notes, measured against simulated per channel, the residuals in sigmas (and in the channel's
+// unit), the feature comparisons, the fit statistics with the cost history, what the study asks for (drops,
+// parameters, residual terms) and the inputs.
 //
 // Sources: summary.json ("verdicts" and the "calibrate" object, see cli/calibrate_run.cc), traces.csv (measured,
-// simulated at the initial values and at the estimate, per drop and channel, without the fitted offsets) and the
-// study's calibrate section (bounds, sigmas, windows): the latter is all an interrupted run still has.
+// simulated at the initial values and at the estimate, per drop and channel, without the fitted offsets, gains
+// and time offsets) and the study's calibrate section (bounds, sigmas, windows): the latter is all an
+// interrupted run still has.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -248,10 +249,14 @@ std::string GainsAndTimeOffsetsHtml(const Json& c) {
     for (const Json& t : shifts) {
       const std::string name = t.value("drop_name", std::string());
       const bool at_bound = t.value("at_bound", false);
+      // in ms, to two significant digits of the standard error (a delay of 0.00015 ms, not 0.0001464 ms)
+      const double value_ms = 1e3 * NumberOr(t, "value"), se_ms = 1e3 * NumberOr(t, "standard_error");
+      const int decimals =
+          std::isfinite(se_ms) && se_ms > 0 ? std::clamp(1 - static_cast<int>(std::floor(std::log10(se_ms))), 0, 9) : 4;
       html += fmt::format("<tr><td>{}{}</td><td class=\"num\">{} ms</td><td class=\"num\">{} ms</td>"
                           "<td class=\"num\">± {} ms</td><td class=\"{}\">{}</td></tr>\n",
-                          t.value("drop", 0), name.empty() ? "" : " " + Escape(name), Number(NumberOr(t, "value"), 1e3),
-                          Number(NumberOr(t, "standard_error"), 1e3), Number(NumberOr(t, "bound"), 1e3),
+                          t.value("drop", 0), name.empty() ? "" : " " + Escape(name), fmt::format("{:.{}f}", value_ms, decimals),
+                          fmt::format("{:.{}f}", se_ms, decimals), Number(NumberOr(t, "bound"), 1e3),
                           at_bound ? "review" : "note", at_bound ? "on its bound: widen time_offset_bound" : "none");
     }
     html += "</table>\n";
@@ -374,7 +379,7 @@ std::string FitStatisticsHtml(const Json& c, const CalibrateDefinition* definiti
       {"simulations (failed)", fmt::format("{} ({})", c.value("simulations", 0L), c.value("failed_simulations", 0L))},
       {"wall time", Number(c.value("wall_time_s", Json())) + " s"},
       {"cost ½ Σ r² at the start → fitted", Number(cost.value("initial", Json())) + " → " + Number(cost.value("final", Json()))},
-      {"residuals N, fitted quantities P (parameters + offsets)", fmt::format("{}, {}", residuals, fitted)},
+      {"residuals N, fitted quantities P (parameters + offsets, gains, time offsets)", fmt::format("{}, {}", residuals, fitted)},
       {"residual variance s² = 2 cost / (N − P)", Number(c.value("residual_variance", Json())) +
                                                      " (1 when the residuals scatter as the stated sigmas; it scales the standard errors)"},
   };
@@ -395,7 +400,7 @@ std::string FitStatisticsHtml(const Json& c, const CalibrateDefinition* definiti
 // study alone, so that an interrupted run's report still has it.
 std::string ProblemHtml(const CalibrateDefinition& d) {
   std::string html = "<h3>Measured drops</h3>\n<table><tr><th>drop</th><th>file</th><th>scenario (set)</th><th>channels</th>"
-                     "<th>simulated</th></tr>\n";
+                     "<th>simulated</th><th>time offset</th></tr>\n";
   for (std::size_t i = 0; i < d.drops.size(); ++i) {
     const CalibrateDrop& drop = d.drops[i];
     std::string set, channels;
@@ -405,8 +410,11 @@ std::string ProblemHtml(const CalibrateDefinition& d) {
     }
     for (const ColumnMap& map : drop.channels)
       channels += (channels.empty() ? "" : ", ") + map.channel + " ← " + map.column + " [" + map.unit + "]";
-    html += fmt::format("<tr><td>{}</td><td><code>{}</code></td><td>{}</td><td>{}</td><td class=\"num\">{} ms</td></tr>\n", i,
-                        Escape(drop.file), Escape(set.empty() ? "the base model" : set), Escape(channels), Number(drop.duration, 1e3));
+    const std::string shift =
+        drop.estimate_time_offset ? fmt::format("fitted, ± {} ms", Number(drop.time_offset_bound, 1e3)) : std::string("none");
+    html += fmt::format("<tr><td>{}</td><td><code>{}</code></td><td>{}</td><td>{}</td><td class=\"num\">{} ms</td><td>{}</td></tr>\n", i,
+                        Escape(drop.file), Escape(set.empty() ? "the base model" : set), Escape(channels), Number(drop.duration, 1e3),
+                        shift);
   }
   html += "</table>\n<h3>Fitted parameters</h3>\n<table><tr><th>key</th><th>lower</th><th>start</th><th>upper</th>"
           "<th>unit</th><th>scale</th></tr>\n";

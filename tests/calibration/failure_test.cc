@@ -87,14 +87,14 @@ TEST(Failure, InvalidInputIsLocated) {
   CalibrationProblem problem = StiffnessProblem();
   // a channel the rig recorded but the simulator does not produce
   problem.drops[0].channels.push_back({"shaft_strain", {0.0, 0.01}, {0.0, 1.0}});
-  problem.time_series.push_back({0, "shaft_strain", 1.0, 0.0, kInfinity, false});
+  problem.time_series.push_back({0, "shaft_strain", 1.0, 0.0, kInfinity, false, false, {}});
   CalibrationResult result = Calibrate(problem);
   EXPECT_EQ(result.status, CalibrationStatus::kInvalidInput);
   EXPECT_NE(result.message.find("'shaft_strain' is not a simulated channel"), std::string::npos) << result.message;
 
   // a residual on a channel the drop did not record
   problem = StiffnessProblem();
-  problem.time_series.push_back({0, "ring_speed", 1.0, 0.0, kInfinity, false});
+  problem.time_series.push_back({0, "ring_speed", 1.0, 0.0, kInfinity, false, false, {}});
   result = Calibrate(problem);
   EXPECT_EQ(result.status, CalibrationStatus::kInvalidInput);
   EXPECT_NE(result.message.find("time_series[2] 'ring_speed': drop 0 'c_a 0.30 mm' has no measured channel"),

@@ -203,7 +203,7 @@ TEST(Validation, ProblemMessagesNameTheEntry) {
 
   EXPECT_FALSE(problem.IsValid(&why));
   EXPECT_EQ(why, "no residual term (time_series or features)");
-  problem.time_series = {{0, "z", 0.0, 0.0, kInfinity, false}};
+  problem.time_series = {{0, "z", 0.0, 0.0, kInfinity, false, false, {}}};
   EXPECT_FALSE(problem.IsValid(&why));
   EXPECT_EQ(why, "time_series[0] 'z': sigma 0 must be > 0 and finite");
   problem.time_series[0].sigma = 1e-6;
