@@ -163,7 +163,7 @@ Verdict PrecisionVerdict(const cal::CalibrationResult& result) {
 Verdict CorrelationVerdict(const cal::CalibrationResult& result) {
   Verdict v = Check("correlation", "strongest correlation", kCorrelationLimit, fmt::format("|r| < {}", kCorrelationLimit));
   if (!result.ok()) return NotJudged(v, NoEstimate(result));
-  v.reason = "over every fitted quantity (parameters and sensor offsets): a pair near +-1 is fitted only in combination";
+  v.reason = "over every fitted quantity (parameters, sensor offsets, gains, time offsets): a pair near +-1 is fitted only in combination";
   const Eigen::MatrixXd& r = result.correlation;
   auto label = [&result](Eigen::Index i) {
     return static_cast<std::size_t>(i) < result.correlation_labels.size() ? result.correlation_labels[i]

@@ -11,9 +11,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "calibration/synthetic_data.h"
-#include "study/model_keys.h"
 #include "tests/cli/cli_test_support.h"
+#include "tests/cli/synthetic_drop_csv.h"
 
 namespace {
 
@@ -21,31 +20,6 @@ using tdb_test::Outcome;
 using tdb_test::Read;
 using tdb_test::Write;
 using ::testing::HasSubstr;
-
-// A 40 ms drop of the default model (the truth: tdb.support.axial_stiffness 1e9 N/m) at 10 kHz, its recording
-// started 0.5 ms after the release and its load cell 3 % high; columns time, z, Fa in SI.
-std::string DelayedDropCsv(double delay, double gain, std::uint32_t seed) {
-  tdb::SimulationOptions options;
-  options.duration = 0.04 + delay;
-  options.output_interval = 1e-4;
-  options.relative_tolerance = 1e-6;
-  tdb::calibration::SyntheticDropOptions synthetic;
-  synthetic.sample_rate = 10e3;
-  synthetic.channels = {{"z", 1e-6, 0.0, 1.0}, {"axial_force", 200.0, 0.0, gain}};
-  synthetic.seed = seed;
-  synthetic.trigger_delay = delay;
-  const tdb::calibration::SyntheticDropResult result =
-      tdb::calibration::GenerateSyntheticDrop(tdb::ModelParameters{}, options, synthetic);
-  EXPECT_TRUE(result.ok) << result.message;
-  std::string csv = "# SYNTHETIC: default model, delay " + tdb::study::FormatNumber(delay) + " s, force gain " +
-                    tdb::study::FormatNumber(gain) + "\ntime,z,Fa\n";
-  const auto* z = result.drop.Find("z");
-  const auto* force = result.drop.Find("axial_force");
-  for (std::size_t i = 0; i < z->times.size(); ++i)
-    csv += tdb::study::FormatNumber(z->times[i]) + "," + tdb::study::FormatNumber(z->values[i]) + "," +
-           tdb::study::FormatNumber(force->values[i]) + "\n";
-  return csv;
-}
 
 // Two drops, 'a' (z and axial_force) and 'b' (z only); `a_extra` goes into drop a's entry, `series` are the
 // time_series.
@@ -72,8 +46,9 @@ class CalibrateNuisance : public tdb_test::FolderTest {
  protected:
   void SetUp() override {
     FolderTest::SetUp();
-    Write(dir_ / "a.csv", DelayedDropCsv(0.5e-3, 1.03, 21));
-    Write(dir_ / "b.csv", DelayedDropCsv(0.0, 1.0, 22));
+    // drop a recorded 0.5 ms after the release with its load cell 3 % high; b on time
+    Write(dir_ / "a.csv", tdb_test::SyntheticDropCsv(0.0, 0.5e-3, 1.03, 21));
+    Write(dir_ / "b.csv", tdb_test::SyntheticDropCsv(0.0, 0.0, 1.0, 22));
   }
   // `tdb check` of the study: exit status 2 and the message on stderr
   std::string Refused(const std::string& study) {
