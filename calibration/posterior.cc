@@ -18,6 +18,7 @@
 #include "calibration/calibration.h"
 #include "calibration/fit_evaluation.h"
 #include "calibration/fit_setup.h"
+#include "calibration/nuisance.h"
 #include "core/parallel_for.h"
 
 namespace tdb::calibration {
@@ -90,6 +91,7 @@ class LogDensity {
       std::vector<int> held(p);
       std::iota(held.begin(), held.end(), 0);
       ceres_problem.SetManifold(x.data(), new ceres::SubsetManifold(static_cast<int>(p + q), held));
+      SetNuisanceBounds(setup_, x.data(), &ceres_problem);
       ceres::Solver::Options solver_options;
       solver_options.linear_solver_type = ceres::DENSE_QR;
       solver_options.max_num_iterations = 10;

@@ -290,11 +290,23 @@ namespace cal = tdb::calibration;
 
 std::string Num(double value) { return std::isfinite(value) ? FormatNumber(value) : (value > 0 ? ".inf" : ".nan"); }
 
-std::string ResidualYaml(const std::string& head, const cal::TimeSeriesResidual& s) {
+std::string ResidualYaml(const std::string& head, const cal::TimeSeriesResidual& s,
+                         const std::vector<CalibrateDrop>& drops) {
   std::string out = fmt::format("{}{{channel: {}, sigma: {}, from: {}", head, s.channel, Num(s.sigma), Num(s.t_begin));
   if (std::isfinite(s.t_end)) out += ", until: " + Num(s.t_end);
   out += fmt::format(", estimate_offset: {}", s.estimate_offset ? "true" : "false");
+  if (s.estimate_gain) out += ", estimate_gain: true";
   if (s.drop != cal::kEveryDrop) out += fmt::format(", drop: {}", s.drop);
+  if (!s.windows.empty()) {
+    // each drop by its name, or its index when it has none (a name is never another drop's index)
+    std::string windows;
+    for (const cal::TimeSeriesResidual::DropWindow& w : s.windows) {
+      const std::string& name = w.drop < drops.size() ? drops[w.drop].name : std::string();
+      windows += fmt::format("{}{}: [{}, {}]", windows.empty() ? "" : ", ",
+                             name.empty() ? std::to_string(w.drop) : QuoteYaml(name), Num(w.t_begin), Num(w.t_end));
+    }
+    out += ", windows: {" + windows + "}";
+  }
   return out + "}\n";
 }
 
@@ -326,12 +338,16 @@ calibrate:
         axial_force: {column: Fa_kN, unit: kN}
       # name: ca02                           # optional: the drop's name in messages and the report (default: the file's)
       # duration: 60 ms                      # simulated time; default: the recording's length (its last sample)
+      # estimate_time_offset: true           # fit the recording's trigger delay (its sample at t is the model at
+      # time_offset_bound: 2 ms              #   t + delay), |delay| <= the bound (default 2 ms)
   parameters:                                # the fitted keys: any numeric model key, bounds in its units
     - {key: contact.kappa, lower: 0.01 s/m, upper: 1 s/m, initial: 0.3 s/m}
     - {key: tdb.support.axial_stiffness, lower: 1e8 N/m, upper: 1e10 N/m, initial: 3e9 N/m, scale: log}
   time_series:                               # (simulated - measured) / sigma at every sample in [from, until]
     - {channel: z, sigma: 1 um, until: 60 ms, estimate_offset: true}           # sigma: the sensor noise
     - {channel: axial_force, sigma: 200 N, until: 60 ms, estimate_offset: true}
+    # - {channel: z, sigma: 1 um, estimate_gain: true, windows: {ca02: [0 ms, 40 ms], 1: [5 ms, 60 ms]}}
+    #   estimate_gain: one gain per channel, all drops; windows: a drop's own [from, until], by name or index
   features:                                  # first_axial_impact_time, peak_axial_force, bounce_times,
     - {kind: first_axial_impact_time, sigma: 0.05 ms}   # ring_spinup_time, settled_whirl_speed, settled_orbit_radius
   loss: {kind: none}                         # none | huber | cauchy (with scale: in sigmas) against outliers
@@ -363,6 +379,8 @@ std::string CalibrateSectionYaml(const CalibrateDefinition* definition) {
       out += fmt::format("        {}: {{column: {}, unit: {}, offset: {}}}\n", map.channel, QuoteYaml(map.column),
                          QuoteYaml(map.unit), Num(map.offset_si));
     out += "      duration: " + Num(drop.duration) + "\n";
+    if (drop.estimate_time_offset)
+      out += "      estimate_time_offset: true\n      time_offset_bound: " + Num(drop.time_offset_bound) + "\n";
   }
   out += "  parameters:\n";
   for (const CalibrateParameter& p : definition->parameters) {
@@ -372,7 +390,7 @@ std::string CalibrateSectionYaml(const CalibrateDefinition* definition) {
                        readings.empty() ? "" : "  # lower, upper, initial: " + readings);
   }
   if (!definition->time_series.empty()) out += "  time_series:\n";
-  for (const cal::TimeSeriesResidual& s : definition->time_series) out += ResidualYaml("    - ", s);
+  for (const cal::TimeSeriesResidual& s : definition->time_series) out += ResidualYaml("    - ", s, definition->drops);
   if (!definition->features.empty()) out += "  features:\n";
   for (const cal::FeatureResidual& f : definition->features) out += FeatureYaml("    - ", f);
   const cal::CalibrationOptions& o = definition->options;

@@ -1,14 +1,15 @@
 // The report body of a calibrate run: is the fit to be trusted, and what did it find. The run's verdicts
 // (summary.json "verdicts": convergence, residual scatter against the stated sigmas, estimates on a bound,
 // precision, correlations, identifiability, failed simulations), the estimates with standard errors and 95 %
-// intervals, the fitted sensor offsets, the correlation matrix, the run's identifiability warnings and notes,
-// measured against simulated per channel, the residuals in sigmas (and in the channel's unit), the feature
-// comparisons, the fit statistics with the cost history, what the study asks for (drops, parameters, residual
-// terms) and the inputs.
+// intervals, the fitted sensor offsets, gains and time offsets, the correlation matrix, the run's identifiability
+// warnings and notes, measured against simulated per channel, the residuals in sigmas (and in the channel's
+// unit), the feature comparisons, the fit statistics with the cost history, what the study asks for (drops,
+// parameters, residual terms) and the inputs.
 //
 // Sources: summary.json ("verdicts" and the "calibrate" object, see cli/calibrate_run.cc), traces.csv (measured,
-// simulated at the initial values and at the estimate, per drop and channel, without the fitted offsets) and the
-// study's calibrate section (bounds, sigmas, windows): the latter is all an interrupted run still has.
+// simulated at the initial values and at the estimate, per drop and channel, without the fitted offsets, gains
+// and time offsets) and the study's calibrate section (bounds, sigmas, windows): the latter is all an
+// interrupted run still has.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -145,7 +146,10 @@ const cal::TimeSeriesResidual* SeriesTerm(const CalibrateDefinition* definition,
   for (const cal::TimeSeriesResidual& term : definition->time_series) {
     if (term.channel != channel || (term.drop != cal::kEveryDrop && term.drop != drop)) continue;
     const double duration = drop < definition->drops.size() ? definition->drops[drop].duration : term.t_end;
-    if (t >= term.t_begin && t <= std::min(term.t_end, duration) && t >= 0) return &term;
+    double begin = term.t_begin, end = term.t_end;  // the drop's own window when the term lists one
+    for (const cal::TimeSeriesResidual::DropWindow& window : term.windows)
+      if (window.drop == drop) begin = window.t_begin, end = window.t_end;
+    if (t >= begin && t <= std::min(end, duration) && t >= 0) return &term;
   }
   return nullptr;
 }
@@ -222,6 +226,45 @@ std::string OffsetsHtml(const Json& c) {
   return html + "</table>\n";
 }
 
+// The gains (per channel) and time offsets (per drop) fitted with the parameters, when there are any.
+std::string GainsAndTimeOffsetsHtml(const Json& c) {
+  const Json gains = c.value("gains", Json::array()), shifts = c.value("time_offsets", Json::array());
+  if (gains.empty() && shifts.empty()) return "";
+  std::string html;
+  if (!gains.empty()) {
+    html += "<p>Sensor gains fitted with the parameters (estimate_gain), one per channel for every drop: the sensor "
+            "is taken to read gain × the model (+ its offset).</p>\n<table><tr><th>channel</th><th>gain</th>"
+            "<th>standard error</th><th>gain − 1</th></tr>\n";
+    for (const Json& g : gains) {
+      const double value = NumberOr(g, "value"), se = NumberOr(g, "standard_error");
+      html += fmt::format("<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>\n",
+                          Escape(g.value("channel", std::string())), Precise(value, se / std::abs(value)), Number(se),
+                          Percent(value - 1));
+    }
+    html += "</table>\n";
+  }
+  if (!shifts.empty()) {
+    html += "<p>Time offsets fitted per drop (estimate_time_offset): the recording's sample at time t is compared with "
+            "the model at t + offset (a trigger delay &gt; 0: the recording started after the release).</p>\n"
+            "<table><tr><th>drop</th><th>time offset</th><th>standard error</th><th>bound</th><th>flags</th></tr>\n";
+    for (const Json& t : shifts) {
+      const std::string name = t.value("drop_name", std::string());
+      const bool at_bound = t.value("at_bound", false);
+      // in ms, to two significant digits of the standard error (a delay of 0.00015 ms, not 0.0001464 ms)
+      const double value_ms = 1e3 * NumberOr(t, "value"), se_ms = 1e3 * NumberOr(t, "standard_error");
+      const int decimals =
+          std::isfinite(se_ms) && se_ms > 0 ? std::clamp(1 - static_cast<int>(std::floor(std::log10(se_ms))), 0, 9) : 4;
+      html += fmt::format("<tr><td>{}{}</td><td class=\"num\">{} ms</td><td class=\"num\">{} ms</td>"
+                          "<td class=\"num\">± {} ms</td><td class=\"{}\">{}</td></tr>\n",
+                          t.value("drop", 0), name.empty() ? "" : " " + Escape(name), fmt::format("{:.{}f}", value_ms, decimals),
+                          fmt::format("{:.{}f}", se_ms, decimals), Number(NumberOr(t, "bound"), 1e3),
+                          at_bound ? "review" : "note", at_bound ? "on its bound: widen time_offset_bound" : "none");
+    }
+    html += "</table>\n";
+  }
+  return html;
+}
+
 // The correlation matrix as a table, each cell tinted by its value (red positive, blue negative, the stronger
 // the darker); the fitted model parameters come first, set apart from the sensor offsets.
 std::string CorrelationHtml(const Json& c) {
@@ -257,7 +300,7 @@ std::string CorrelationHtml(const Json& c) {
   }
   html += "</table>\n<p class=\"meta\">Tint: red positive, blue negative, darker the stronger; |r| ≥ " +
           fmt::format("{}", study::kCorrelationLimit) + " is outlined. Rows 1–" + std::to_string(parameters) +
-          " are the model parameters" + (matrix.size() > parameters ? ", the rest the fitted sensor offsets." : ".") + "</p>\n";
+          " are the model parameters" + (matrix.size() > parameters ? ", the rest the fitted nuisance parameters (sensor offsets, gains, time offsets)." : ".") + "</p>\n";
   return html;
 }
 
@@ -337,7 +380,7 @@ std::string FitStatisticsHtml(const Json& c, const CalibrateDefinition* definiti
       {"simulations (failed)", fmt::format("{} ({})", c.value("simulations", 0L), c.value("failed_simulations", 0L))},
       {"wall time", Number(c.value("wall_time_s", Json())) + " s"},
       {"cost ½ Σ r² at the start → fitted", Number(cost.value("initial", Json())) + " → " + Number(cost.value("final", Json()))},
-      {"residuals N, fitted quantities P (parameters + offsets)", fmt::format("{}, {}", residuals, fitted)},
+      {"residuals N, fitted quantities P (parameters + offsets, gains, time offsets)", fmt::format("{}, {}", residuals, fitted)},
       {"residual variance s² = 2 cost / (N − P)", Number(c.value("residual_variance", Json())) +
                                                      " (1 when the residuals scatter as the stated sigmas; it scales the standard errors)"},
   };
@@ -358,7 +401,7 @@ std::string FitStatisticsHtml(const Json& c, const CalibrateDefinition* definiti
 // study alone, so that an interrupted run's report still has it.
 std::string ProblemHtml(const CalibrateDefinition& d) {
   std::string html = "<h3>Measured drops</h3>\n<table><tr><th>drop</th><th>file</th><th>scenario (set)</th><th>channels</th>"
-                     "<th>simulated</th></tr>\n";
+                     "<th>simulated</th><th>time offset</th></tr>\n";
   for (std::size_t i = 0; i < d.drops.size(); ++i) {
     const CalibrateDrop& drop = d.drops[i];
     std::string set, channels;
@@ -368,8 +411,11 @@ std::string ProblemHtml(const CalibrateDefinition& d) {
     }
     for (const ColumnMap& map : drop.channels)
       channels += (channels.empty() ? "" : ", ") + map.channel + " ← " + map.column + " [" + map.unit + "]";
-    html += fmt::format("<tr><td>{}</td><td><code>{}</code></td><td>{}</td><td>{}</td><td class=\"num\">{} ms</td></tr>\n", i,
-                        Escape(drop.file), Escape(set.empty() ? "the base model" : set), Escape(channels), Number(drop.duration, 1e3));
+    const std::string shift =
+        drop.estimate_time_offset ? fmt::format("fitted, ± {} ms", Number(drop.time_offset_bound, 1e3)) : std::string("none");
+    html += fmt::format("<tr><td>{}</td><td><code>{}</code></td><td>{}</td><td>{}</td><td class=\"num\">{} ms</td><td>{}</td></tr>\n", i,
+                        Escape(drop.file), Escape(set.empty() ? "the base model" : set), Escape(channels), Number(drop.duration, 1e3),
+                        shift);
   }
   html += "</table>\n<h3>Fitted parameters</h3>\n<table><tr><th>key</th><th>lower</th><th>start</th><th>upper</th>"
           "<th>unit</th><th>scale</th></tr>\n";
@@ -380,7 +426,7 @@ std::string ProblemHtml(const CalibrateDefinition& d) {
     html += fmt::format("<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td>{}</td><td>{}</td></tr>\n",
                         Escape(p.key), Number(p.lower), Number(p.initial), Number(p.upper), Escape(unit), p.log_scale ? "log" : "linear");
   }
-  html += "</table>\n<h3>Residual terms</h3>\n<table><tr><th>term</th><th>drops</th><th>σ</th><th>window</th><th>sensor offset</th></tr>\n";
+  html += "</table>\n<h3>Residual terms</h3>\n<table><tr><th>term</th><th>drops</th><th>σ</th><th>window</th><th>sensor offset</th><th>gain</th></tr>\n";
   auto drops = [](std::size_t drop) { return drop == cal::kEveryDrop ? std::string("every drop") : fmt::format("drop {}", drop); };
   for (const cal::TimeSeriesResidual& s : d.time_series) {
     // the SI unit of the channel (the simulated channels: x, y, z, orbit_radius, *_force, *_speed, T_<node>)
@@ -388,13 +434,16 @@ std::string ProblemHtml(const CalibrateDefinition& d) {
                            : s.channel.find("speed") != std::string::npos                                    ? "rad/s"
                                                                                                              : "m";
     const DisplayUnit unit = DifferenceUnit(si);
-    html += fmt::format("<tr><td>time series {}</td><td>{}</td><td class=\"num\">{} {}</td><td>{} … {} ms</td><td>{}</td></tr>\n",
-                        Escape(s.channel), drops(s.drop), Shown(s.sigma, unit), unit.name, Number(s.t_begin, 1e3),
-                        std::isfinite(s.t_end) ? Number(s.t_end, 1e3) : std::string("end"), s.estimate_offset ? "fitted" : "none");
+    std::string window = fmt::format("{} … {}", Number(s.t_begin, 1e3), std::isfinite(s.t_end) ? Number(s.t_end, 1e3) + " ms" : std::string("end"));
+    for (const cal::TimeSeriesResidual::DropWindow& w : s.windows)
+      window += fmt::format("; drop {}: {} … {} ms", w.drop, Number(w.t_begin, 1e3), Number(w.t_end, 1e3));
+    html += fmt::format("<tr><td>time series {}</td><td>{}</td><td class=\"num\">{} {}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                        Escape(s.channel), drops(s.drop), Shown(s.sigma, unit), unit.name, window,
+                        s.estimate_offset ? "fitted" : "none", s.estimate_gain ? "fitted" : "1");
   }
   for (const cal::FeatureResidual& f : d.features) {
     const DisplayUnit unit = DifferenceUnit(cal::FeatureUnit(f.kind));
-    html += fmt::format("<tr><td>feature {}</td><td>{}</td><td class=\"num\">{} {}</td><td>{} … {}</td><td>–</td></tr>\n",
+    html += fmt::format("<tr><td>feature {}</td><td>{}</td><td class=\"num\">{} {}</td><td>{} … {}</td><td>–</td><td>–</td></tr>\n",
                         cal::FeatureKindName(f.kind), drops(f.drop), Shown(f.sigma, unit), unit.name,
                         f.t_begin ? Number(*f.t_begin, 1e3) + " ms" : std::string("start"),
                         f.t_end ? Number(*f.t_end, 1e3) + " ms" : std::string("end"));
@@ -684,7 +733,7 @@ KindReport CalibrateReport(const fs::path& folder, const Study& study, const Jso
     body += "<h2>Estimates</h2>\n<p>Standard errors from the Ceres covariance scaled by s²; the 95 % interval is "
             "±1.96 SE, multiplicative (× / ÷ exp(1.96 SE of ln)) for a log-scaled key. They assume independent Gaussian "
             "residuals and a model linear over the interval.</p>\n" +
-            EstimatesHtml(c, definition) + OffsetsHtml(c);
+            EstimatesHtml(c, definition) + OffsetsHtml(c) + GainsAndTimeOffsetsHtml(c);
     body += "<h2>Correlation matrix</h2>\n" + CorrelationHtml(c);
     body += "<h2>Identifiability</h2>\n" + IdentifiabilityHtml(c);
     const std::string profile_html = ProfileHtml(c.value("profile", Json::object()), &profile_svgs);
