@@ -11,7 +11,8 @@ add_library(tdb_calibration STATIC
   measured_drop.cc
   problem.cc
   profile.cc
-  synthetic_data.cc)
+  synthetic_data.cc
+  validation.cc)
 add_library(tdb::calibration ALIAS tdb_calibration)
 target_link_libraries(tdb_calibration PUBLIC tdb::core PRIVATE Ceres::ceres)
 tdb_warnings(tdb_calibration)

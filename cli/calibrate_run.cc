@@ -65,8 +65,79 @@ nlohmann::ordered_json ProfileJson(const cal::ProfileLikelihood& profile) {
   return out;
 }
 
+// summary.json "calibrate"."validation": per held-out drop the sub-fit's estimates and status, per channel the
+// normalized RMS, the fraction inside the band and the decision (calibration/validation.h).
+nlohmann::ordered_json ValidationJson(const cal::ValidationResult& v) {
+  nlohmann::ordered_json out;
+  out["kind"] = cal::ValidationModeName(v.options.mode);
+  out["computed"] = v.computed;
+  if (!v.computed) {
+    out["skipped"] = v.skipped;
+    return out;
+  }
+  out["samples"] = v.options.samples;
+  out["seed"] = v.options.seed;
+  out["band_probability"] = JsonNumber(v.options.band_probability);
+  out["min_fraction_inside"] = JsonNumber(v.options.min_fraction_inside);
+  out["rms_tail_probability"] = JsonNumber(v.options.rms_tail_probability);
+  out["max_noise_scale"] = JsonNumber(v.options.max_noise_scale);
+  out["all_predicted"] = v.all_predicted();
+  out["simulations"] = v.simulations;
+  out["wall_time_s"] = JsonNumber(v.wall_time_s);
+  out["drops"] = nlohmann::ordered_json::array();
+  for (const cal::HeldOutDrop& d : v.drops) {
+    nlohmann::ordered_json estimates = nlohmann::ordered_json::array(), channels = nlohmann::ordered_json::array();
+    for (const cal::ParameterEstimate& e : d.estimates)
+      estimates.push_back({{"key", e.name},
+                           {"unit", e.unit},
+                           {"value", JsonNumber(e.value)},
+                           {"standard_error", JsonNumber(e.standard_error)},
+                           {"log_standard_error", JsonNumber(e.log_standard_error)},
+                           {"identifiable", e.identifiable}});
+    for (const cal::ChannelPrediction& c : d.channels)
+      channels.push_back({{"channel", c.channel},
+                          {"unit", c.unit},
+                          {"count", c.times.size()},
+                          {"sigma", JsonNumber(c.sigma)},
+                          {"noise_scale", JsonNumber(c.noise_scale)},
+                          {"offset_fitted", c.offset_fitted},
+                          {"offset", JsonNumber(c.offset)},
+                          {"normalized_rms", JsonNumber(c.normalized_rms)},
+                          {"rms_limit", JsonNumber(c.rms_limit)},
+                          {"fraction_inside", JsonNumber(c.fraction_inside)},
+                          {"predicted", c.predicted_ok}});
+    out["drops"].push_back({{"drop", d.drop},
+                            {"drop_name", d.drop_name},
+                            {"status", cal::CalibrationStatusName(d.status)},
+                            {"message", d.message},
+                            {"estimates", estimates},
+                            {"sampled_over_range", d.sampled_over_range},
+                            {"samples", d.samples},
+                            {"failed_samples", d.failed_samples},
+                            {"channels", channels},
+                            {"scored", d.scored},
+                            {"predicted", d.predicted},
+                            {"verdict", d.predicted ? "predicted" : d.scored ? "not predicted" : "not scored"},
+                            {"reason", d.reason},
+                            {"simulations", d.simulations},
+                            {"wall_time_s", JsonNumber(d.wall_time_s)}});
+  }
+  return out;
+}
+
+std::string ValidationCsv(const cal::ValidationResult& v) {
+  std::string out = "drop,drop_name,channel,unit,t [s],measured,predicted,band_low,band_high,total_sd\n";
+  for (const cal::HeldOutDrop& d : v.drops)
+    for (const cal::ChannelPrediction& c : d.channels)
+      for (std::size_t i = 0; i < c.times.size(); ++i)
+        out += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", d.drop, CsvField(d.drop_name), c.channel, c.unit,
+                           FormatNumber(c.times[i]), FormatNumber(c.measured[i]), FormatNumber(c.predicted[i]),
+                           FormatNumber(c.low[i]), FormatNumber(c.high[i]), FormatNumber(c.total_sd[i]));
+  return out;
+}
+
 std::string SummaryJson(const Study& study, const cal::CalibrationResult& result,
-                        const std::vector<study::Verdict>& verdicts) {
+                        const std::vector<study::Verdict>& verdicts, const cal::ValidationResult& validation) {
   nlohmann::ordered_json summary;
   AddSummaryHeader(summary, study, result.ok(), result.message);
   summary["verdict"] = study::VerdictStateName(study::WorstState(verdicts));
@@ -144,6 +215,7 @@ std::string SummaryJson(const Study& study, const cal::CalibrationResult& result
                             {"wall_time_s", JsonNumber(h.wall_time_s)},
                             {"simulations", h.simulations}});
   c["profile"] = ProfileJson(result.profile);
+  c["validation"] = ValidationJson(validation);
   c["simulations"] = result.simulations;
   c["failed_simulations"] = result.failed_simulations;
   c["last_failure"] = result.last_failure;
@@ -162,6 +234,26 @@ std::string TracesCsv(const cal::CalibrationResult& result) {
   return out;
 }
 
+// The leave-one-drop-out validation of the fit, a console line per held-out drop as it finishes.
+cal::ValidationResult RunValidation(const Study& study, const cal::CalibrationProblem& problem,
+                                    const cal::CalibrationOptions& options, const cal::CalibrationResult& result,
+                                    const ConsoleLine& say) {
+  cal::ValidationOptions validation = study.calibrate->validation;
+  const bool runs = validation.mode != cal::ValidationMode::kNone && problem.drops.size() >= 2 && result.ok();
+  if (say && runs)
+    say(fmt::format("tdb: leave-one-drop-out validation: re-fitting to {} of the {} drops, {} samples each...\n",
+                    problem.drops.size() - 1, problem.drops.size(), validation.samples));
+  if (say)
+    validation.on_drop = [&say](const cal::HeldOutDrop& d) {
+      say(fmt::format("tdb: held out drop {}{}: {} ({:.3g} s)\n", d.drop, d.drop_name.empty() ? "" : " '" + d.drop_name + "'",
+                      d.predicted ? "predicted within its band" : d.scored ? "NOT predicted within its band" : "not scored",
+                      d.wall_time_s));
+    };
+  cal::CalibrationOptions quiet = options;
+  quiet.on_iteration = nullptr;
+  return cal::LeaveOneDropOut(problem, quiet, result, validation);
+}
+
 }  // namespace
 
 CalibrateRun RunCalibrate(const Study& study, const std::filesystem::path& folder, const ConsoleLine& say) {
@@ -177,13 +269,16 @@ CalibrateRun RunCalibrate(const Study& study, const std::filesystem::path& folde
           progress.Add({r.iteration, r.cost, r.step_norm, r.step_successful, r.simulations}, elapsed());
       if (!line.empty()) say(line);
     };
-  CalibrateRun run{cal::Calibrate(problem, options), {}};
+  CalibrateRun run{cal::Calibrate(problem, options), {}, {}};
   if (say)
     if (const std::string line = progress.Finish(elapsed()); !line.empty()) say(line);
   const cal::CalibrationResult& result = run.result;
+  run.validation = RunValidation(study, problem, options, result, say);
   run.verdicts = study::JudgeCalibration(problem, result);
-  WriteFileAtomically(folder / "summary.json", SummaryJson(study, result, run.verdicts));
+  run.verdicts.push_back(study::ValidationVerdict(run.validation));
+  WriteFileAtomically(folder / "summary.json", SummaryJson(study, result, run.verdicts, run.validation));
   WriteFileAtomically(folder / "traces.csv", TracesCsv(result));
+  if (run.validation.computed) WriteFileAtomically(folder / "validation.csv", ValidationCsv(run.validation));
   if (result.ok()) {
     Study calibrated;
     calibrated.name = study.name + "_calibrated";

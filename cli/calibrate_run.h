@@ -1,6 +1,7 @@
 // `tdb run` of a study of kind calibrate: the fit through tdb_calibration, and what it writes in DIR:
-// summary.json (the verdicts, estimates, standard errors, correlations, residuals, history), traces.csv (measured against
-// simulated, initial and fitted) and, for a fit that ran to its end, calibrated.yaml (a simulate study of the
+// summary.json (the verdicts, estimates, standard errors, correlations, residuals, history, validation), traces.csv
+// (measured against simulated, initial and fitted), validation.csv (each held-out drop measured against predicted with
+// its band, when the leave-one-drop-out validation ran) and, for a fit that ran to its end, calibrated.yaml (a simulate study of the
 // fitted model).
 #ifndef TDB_CLI_CALIBRATE_RUN_H_
 #define TDB_CLI_CALIBRATE_RUN_H_
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "calibration/calibration.h"
+#include "calibration/validation.h"
 #include "cli/study_loader.h"
 #include "study/verdicts.h"
 
@@ -18,6 +20,7 @@ namespace tdb::cli {
 
 struct CalibrateRun {
   calibration::CalibrationResult result;
+  calibration::ValidationResult validation;  // leave-one-drop-out (calibration/validation.h), when computed
   std::vector<study::Verdict> verdicts;  // study/calibration_verdicts.h, as summary.json "verdicts" has them
 };
 

@@ -127,12 +127,31 @@ void ParseProfileKeys(const YamlNode& section, cal::CalibrationOptions* options)
     options->profile_max_iterations = static_cast<int>(Integer(*n, 1, 1000));
 }
 
+// calibrate.validation: leave_one_drop_out (the default: a no-op with one drop), none, or {kind, samples, seed}
+// (calibration/validation.h).
+void ParseValidationKeys(const YamlNode& section, cal::ValidationOptions* validation) {
+  const YamlNode* node = section.Find("validation");
+  if (!node) return;
+  const std::vector<std::string> kinds = {"leave_one_drop_out", "none"};
+  if (node->IsScalar()) {
+    validation->mode = *cal::ValidationModeFromName(OneOf(*node, kinds));
+    return;
+  }
+  if (!node->IsMap())
+    node->Fail(fmt::format("expected leave_one_drop_out, none or {{kind: leave_one_drop_out, samples: N, seed: S}}, got {}",
+                           Describe(*node)));
+  CheckKeys(*node, {"kind", "samples", "seed"}, {});
+  if (const YamlNode* kind = node->Find("kind")) validation->mode = *cal::ValidationModeFromName(OneOf(*kind, kinds));
+  if (const YamlNode* n = node->Find("samples")) validation->samples = static_cast<int>(Integer(*n, 2, 10000));
+  if (const YamlNode* n = node->Find("seed")) validation->seed = static_cast<std::uint64_t>(Integer(*n, 0));
+}
+
 }  // namespace
 
 const std::vector<std::string>& CalibrateSectionKeys() {
   static const std::vector<std::string> keys = {"drops",    "parameters",     "time_series",        "features",
                                                 "loss",     "max_iterations", "relative_tolerance", "threads",
-                                                "profile"};
+                                                "profile",  "validation"};
   return keys;
 }
 
@@ -308,6 +327,7 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
                  Range{0.0, false, 1e-2, false, "in [0, 1e-2] (0: the study's simulation.relative_tolerance)"});
   if (const YamlNode* n = section.Find("threads")) options.threads = static_cast<int>(Integer(*n, 0));
   ParseProfileKeys(section, &options);
+  ParseValidationKeys(section, &definition->validation);
 
   // the recordings, and how far each drop is simulated: its explicit duration, else the recording's length (its
   // last time sample), never a window of one of its series (which would cut the others of that drop)

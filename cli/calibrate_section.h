@@ -16,6 +16,7 @@
 //     max_iterations: 30
 //     relative_tolerance: 1e-6
 //     threads: 0                # simulations at once; 0: one per core
+//     validation: {kind: leave_one_drop_out | none, samples: 32, seed: 1}   # or the kind alone
 #ifndef TDB_CLI_CALIBRATE_SECTION_H_
 #define TDB_CLI_CALIBRATE_SECTION_H_
 

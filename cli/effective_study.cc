@@ -337,6 +337,7 @@ calibrate:
   loss: {kind: none}                         # none | huber | cauchy (with scale: in sigmas) against outliers
   max_iterations: 30                         # Levenberg-Marquardt iterations
   relative_tolerance: 1e-6                   # integrator tolerance of every fitted simulation (smooth differences)
+  validation: {kind: leave_one_drop_out, samples: 32}   # or none: fit on all but one drop, predict the held-out one
 )";
 
 std::string CalibrateSectionYaml(const CalibrateDefinition* definition) {
@@ -380,6 +381,8 @@ std::string CalibrateSectionYaml(const CalibrateDefinition* definition) {
   out += fmt::format("  max_iterations: {}\n", o.max_iterations);
   out += "  relative_tolerance: " + Num(o.relative_tolerance) + "\n";
   out += fmt::format("  threads: {}\n", o.threads);
+  const cal::ValidationOptions& v = definition->validation;
+  out += fmt::format("  validation: {{kind: {}, samples: {}, seed: {}}}\n", cal::ValidationModeName(v.mode), v.samples, v.seed);
   return out;
 }
 

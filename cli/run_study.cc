@@ -98,8 +98,10 @@ RunOutcome RunCalibrateStudy(const Study& study, const std::filesystem::path& fo
   outcome.verdict = study::WorstState(run.verdicts);
   outcome.brief = result.BriefReport();
   if (!outcome.brief.empty() && outcome.brief.back() != '\n') outcome.brief += '\n';
+  outcome.brief += run.validation.BriefReport();
   outcome.brief += study::VerdictLines(run.verdicts);
-  outcome.files = std::string("study.yaml, summary.json, traces.csv") + (result.ok() ? ", calibrated.yaml" : "");
+  outcome.files = std::string("study.yaml, summary.json, traces.csv") + (run.validation.computed ? ", validation.csv" : "") +
+                  (result.ok() ? ", calibrated.yaml" : "");
   if (result.status == cal::CalibrationStatus::kInvalidInput) {
     outcome.status = RunStatus::kRejected;
     outcome.problem = "the calibration rejected the study: " + result.message;

@@ -715,6 +715,8 @@ KindReport CalibrateReport(const fs::path& folder, const Study& study, const Jso
     if (have_result) body += ResidualTableHtml(c);
   }
   if (have_result && !c.value("features", Json::array()).empty()) body += "<h2>Features</h2>\n" + FeaturesHtml(c);
+  int validation_plots = 0;
+  if (have_result) body += CalibrateValidationHtml(folder, c, &validation_plots, &report.missing);
 
   std::vector<std::string> cost_svgs;
   if (have_result) {
@@ -723,7 +725,8 @@ KindReport CalibrateReport(const fs::path& folder, const Study& study, const Jso
     body += "<h2>Fit statistics</h2>\n" + FitStatisticsHtml(c, definition) + "<div style=\"max-width:660px\">" +
             PlotsHtml(cost_svgs) + "</div>\n";
   }
-  report.plots = static_cast<int>(trace_svgs.size() + residual_svgs.size() + cost_svgs.size() + profile_svgs.size());
+  report.plots = static_cast<int>(trace_svgs.size() + residual_svgs.size() + cost_svgs.size() + profile_svgs.size()) +
+                 validation_plots;
 
   if (definition) body += "<h2>What the study fits</h2>\n" + ProblemHtml(*definition);
   body += "<h2>Inputs</h2>\n<p>The base model: every key of the effective study, in SI and in engineering units. The fit replaces the fitted keys "

@@ -53,6 +53,11 @@ KindReport OptimizeReport(const std::filesystem::path& folder, const Study& stud
 // The Pareto section of an optimize report ("" when the run computed no front); adds its plots to `plots`.
 std::string ParetoHtml(const Study& study, const Json& optimize, int* plots);
 KindReport CalibrateReport(const std::filesystem::path& folder, const Study& study, const Json& summary);
+// The "Leave-one-drop-out validation" section of a calibrate report from summary.json's "calibrate" object and
+// validation.csv ("" when the summary has no validation); adds its plots to `plots`, a missing validation.csv to
+// `missing` (report/calibrate_validation.cc).
+std::string CalibrateValidationHtml(const std::filesystem::path& folder, const Json& calibrate, int* plots,
+                                    std::vector<std::string>* missing);
 
 }  // namespace tdb::report
 

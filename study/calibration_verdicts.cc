@@ -216,6 +216,28 @@ Verdict FailedSimulationsVerdict(const cal::CalibrationResult& result) {
 
 }  // namespace
 
+Verdict ValidationVerdict(const cal::ValidationResult& validation) {
+  // a count of the held-out drops not predicted within their band
+  Verdict v = Check("validation", "leave-one-drop-out validation", 0,
+                    fmt::format("every held-out drop inside its {:.3g} % band", 100 * validation.options.band_probability));
+  if (!validation.computed) return NotJudged(v, "not computed: " + validation.skipped);
+  std::string missed;
+  int failed = 0;
+  for (const cal::HeldOutDrop& d : validation.drops)
+    if (!d.predicted) {
+      missed += fmt::format("{}drop {}{}: {}", failed ? "; " : "", d.drop, d.drop_name.empty() ? "" : " '" + d.drop_name + "'",
+                            d.reason);
+      ++failed;
+    }
+  v.value = failed;
+  v.value_text = fmt::format("{} of {} predicted", validation.drops.size() - failed, validation.drops.size());
+  v.state = failed == 0 ? VerdictState::kPass : VerdictState::kReview;
+  v.reason = failed == 0 ? "the model fitted to the other drops predicts each drop within its band (normalized RMS "
+                           "under the chi-square limit, enough samples inside)"
+                         : "the calibrated model does not predict every drop it was not fitted to: " + missed;
+  return v;
+}
+
 VerdictState NormalizedRmsState(double lowest, double highest) {
   if (!std::isfinite(lowest) || !std::isfinite(highest)) return VerdictState::kNotJudged;
   if (highest > kFailingNormalizedRms) return VerdictState::kFail;

@@ -8,6 +8,7 @@
 
 #include "calibration/calibration.h"
 #include "calibration/problem.h"
+#include "calibration/validation.h"
 #include "study/verdicts.h"
 
 namespace tdb::study {
@@ -34,6 +35,11 @@ VerdictState NormalizedRmsState(double lowest, double highest);
 // `failed_simulations`; everything else is not_judged, with the reason.
 std::vector<Verdict> JudgeCalibration(const calibration::CalibrationProblem& problem,
                                       const calibration::CalibrationResult& result);
+
+// The leave-one-drop-out validation (calibration/validation.h) as one verdict, `validation`: pass when every
+// held-out drop is predicted within its band, review when one is not (or could not be scored), not_judged when the
+// validation did not run (one drop, validation: none, no estimate).
+Verdict ValidationVerdict(const calibration::ValidationResult& validation);
 
 }  // namespace tdb::study
 

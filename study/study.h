@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "calibration/calibration.h"
+#include "calibration/validation.h"
 #include "core/parameters.h"
 #include "optim/design_problem.h"
 #include "optim/optimizer.h"
@@ -174,6 +175,7 @@ struct CalibrateDefinition {
   std::vector<calibration::TimeSeriesResidual> time_series;
   std::vector<calibration::FeatureResidual> features;
   calibration::CalibrationOptions options;
+  calibration::ValidationOptions validation;  // calibrate.validation (leave-one-drop-out by default)
 };
 
 // ---- the study
