@@ -274,14 +274,17 @@ void Predict(const CalibrationProblem& problem, std::size_t d, const std::vector
   for (const ChannelPrediction& c : out->channels) {
     if (c.predicted_ok) continue;
     out->predicted = false;
-    reason << (reason.tellp() > 0 ? "; " : "") << c.channel << ": normalized RMS " << Num(c.normalized_rms, 3)
-           << (c.normalized_rms > c.rms_limit ? " > " : " <= ") << Num(c.rms_limit, 3) << ", "
-           << Num(100 * c.fraction_inside, 3) << " % inside the band"
-           << (c.fraction_inside < validation.min_fraction_inside ? " < " : " >= ")
-           << Num(100 * validation.min_fraction_inside, 3) << " %";
-    if (c.noise_scale > validation.max_noise_scale)
-      reason << ", and the fit to the other drops leaves " << Num(c.noise_scale, 3) << " sigma in it (above "
-             << Num(validation.max_noise_scale, 3) << ": it misses them, its band is no test)";
+    // only the criteria it fails
+    std::vector<std::string> failed;
+    if (!(c.normalized_rms <= c.rms_limit))
+      failed.push_back("normalized RMS " + Num(c.normalized_rms, 3) + " > " + Num(c.rms_limit, 3));
+    if (!(c.fraction_inside >= validation.min_fraction_inside))
+      failed.push_back(Num(100 * c.fraction_inside, 3) + " % inside the band < " + Num(100 * validation.min_fraction_inside, 3) + " %");
+    if (!(c.noise_scale <= validation.max_noise_scale))
+      failed.push_back("the fit to the other drops leaves " + Num(c.noise_scale, 3) + " sigma in it (above " +
+                       Num(validation.max_noise_scale, 3) + ": it misses them, its band is no test)");
+    reason << (reason.tellp() > 0 ? "; " : "") << c.channel << ": ";
+    for (std::size_t k = 0; k < failed.size(); ++k) reason << (k ? ", " : "") << failed[k];
   }
   out->reason = out->predicted ? "predicted within its band in every channel"
                                : "not predicted within its band: " + reason.str();
@@ -315,7 +318,8 @@ bool ValidationOptions::IsValid(std::string* why) const {
 }
 
 bool ValidationResult::all_predicted() const {
-  return !computed || std::all_of(drops.begin(), drops.end(), [](const HeldOutDrop& d) { return d.predicted; });
+  if (!applicable) return true;  // nothing to predict
+  return computed && std::all_of(drops.begin(), drops.end(), [](const HeldOutDrop& d) { return d.predicted; });
 }
 
 std::string HeldOutDropLine(const HeldOutDrop& d) {
@@ -377,6 +381,7 @@ ValidationResult LeaveOneDropOut(const CalibrationProblem& problem, const Calibr
     result.skipped = "one drop: nothing to hold out";
     return result;
   }
+  result.applicable = true;
   if (!full.ok() || full.estimates.size() != problem.parameters.size()) {
     result.skipped = std::string("the fit reached no estimate (") + CalibrationStatusName(full.status) + ")";
     return result;

@@ -118,13 +118,17 @@ struct HeldOutDrop {
 };
 
 struct ValidationResult {
+  // asked for and possible in principle: mode leave_one_drop_out and two drops or more (then a fit without an
+  // estimate leaves it applicable but not computed)
+  bool applicable = false;
   bool computed = false;
   std::string skipped;  // why not computed (mode none, one drop, the full fit gave no estimate)
   ValidationOptions options;
   std::vector<HeldOutDrop> drops;
   long simulations = 0;
   double wall_time_s = 0;
-  // every held-out drop was scored and predicted within its band (true when not computed: nothing failed)
+  // every held-out drop was scored and predicted within its band (true when not applicable: nothing to predict;
+  // false when applicable but not computed)
   bool all_predicted() const;
   // For a terminal: a line per held-out drop (sub-fit status and estimates, per channel normalized RMS and the
   // fraction inside the band, the decision); "" when not computed for want of a second drop or by choice.

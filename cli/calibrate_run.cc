@@ -70,6 +70,7 @@ nlohmann::ordered_json ProfileJson(const cal::ProfileLikelihood& profile) {
 nlohmann::ordered_json ValidationJson(const cal::ValidationResult& v) {
   nlohmann::ordered_json out;
   out["kind"] = cal::ValidationModeName(v.options.mode);
+  out["applicable"] = v.applicable;
   out["computed"] = v.computed;
   if (!v.computed) {
     out["skipped"] = v.skipped;
@@ -275,7 +276,7 @@ CalibrateRun RunCalibrate(const Study& study, const std::filesystem::path& folde
   const cal::CalibrationResult& result = run.result;
   run.validation = RunValidation(study, problem, options, result, say);
   run.verdicts = study::JudgeCalibration(problem, result);
-  run.verdicts.push_back(study::ValidationVerdict(run.validation));
+  if (const auto verdict = study::ValidationVerdict(run.validation)) run.verdicts.push_back(*verdict);
   WriteFileAtomically(folder / "summary.json", SummaryJson(study, result, run.verdicts, run.validation));
   WriteFileAtomically(folder / "traces.csv", TracesCsv(result));
   if (run.validation.computed) WriteFileAtomically(folder / "validation.csv", ValidationCsv(run.validation));

@@ -128,11 +128,11 @@ std::string Fixed3(const Json& value) { return value.is_number() ? fmt::format("
 
 std::string CalibrateValidationHtml(const fs::path& folder, const Json& calibrate, int* plots, std::vector<std::string>* missing) {
   const Json v = calibrate.value("validation", Json::object());
-  if (v.empty()) return "";  // an earlier tdb, or a run that ended before it
+  // an earlier tdb, a run that ended before it, one drop or validation: none
+  if (v.empty() || !v.value("applicable", false)) return "";
   std::string html = "<h2>Leave-one-drop-out validation</h2>\n";
   if (!v.value("computed", false)) {
-    return html + "<p>Not computed: " + Escape(v.value("skipped", std::string("?"))) +
-           ". Set <code>calibrate.validation: leave_one_drop_out</code> with two drops or more.</p>\n";
+    return html + "<p>Not computed: " + Escape(v.value("skipped", std::string("?"))) + ".</p>\n";
   }
   const double probability = NumberOr(v, "band_probability"), inside = NumberOr(v, "min_fraction_inside");
   html += fmt::format(

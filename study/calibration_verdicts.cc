@@ -216,7 +216,8 @@ Verdict FailedSimulationsVerdict(const cal::CalibrationResult& result) {
 
 }  // namespace
 
-Verdict ValidationVerdict(const cal::ValidationResult& validation) {
+std::optional<Verdict> ValidationVerdict(const cal::ValidationResult& validation) {
+  if (!validation.applicable) return std::nullopt;
   // a count of the held-out drops not predicted within their band
   Verdict v = Check("validation", "leave-one-drop-out validation", 0,
                     fmt::format("every held-out drop inside its {:.3g} % band", 100 * validation.options.band_probability));

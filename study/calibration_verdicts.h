@@ -4,6 +4,7 @@
 #ifndef TDB_STUDY_CALIBRATION_VERDICTS_H_
 #define TDB_STUDY_CALIBRATION_VERDICTS_H_
 
+#include <optional>
 #include <vector>
 
 #include "calibration/calibration.h"
@@ -36,10 +37,11 @@ VerdictState NormalizedRmsState(double lowest, double highest);
 std::vector<Verdict> JudgeCalibration(const calibration::CalibrationProblem& problem,
                                       const calibration::CalibrationResult& result);
 
-// The leave-one-drop-out validation (calibration/validation.h) as one verdict, `validation`: pass when every
-// held-out drop is predicted within its band, review when one is not (or could not be scored), not_judged when the
-// validation did not run (one drop, validation: none, no estimate).
-Verdict ValidationVerdict(const calibration::ValidationResult& validation);
+// The leave-one-drop-out validation (calibration/validation.h) as one verdict, `validation`, appended after
+// JudgeCalibration's: pass when every held-out drop is predicted within its band, review when one is not (or could
+// not be scored), not_judged when the fit reached no estimate. None (nullopt) when the validation does not apply
+// (one drop, or validation: none), so that it does not turn a single drop's verdict into not_judged.
+std::optional<Verdict> ValidationVerdict(const calibration::ValidationResult& validation);
 
 }  // namespace tdb::study
 

@@ -136,6 +136,7 @@ TEST(Validation, NotComputedForOneDropOrWhenOff) {
   full.estimates.resize(1);
   ValidationResult v = LeaveOneDropOut(problem, FastOptions(), full, ValidationOptions{});
   EXPECT_FALSE(v.computed);
+  EXPECT_FALSE(v.applicable);
   EXPECT_NE(v.skipped.find("one drop"), std::string::npos);
   EXPECT_TRUE(v.all_predicted());
   problem.drops.push_back(problem.drops[0]);
@@ -143,9 +144,12 @@ TEST(Validation, NotComputedForOneDropOrWhenOff) {
   off.mode = ValidationMode::kNone;
   v = LeaveOneDropOut(problem, FastOptions(), full, off);
   EXPECT_FALSE(v.computed);
+  EXPECT_FALSE(v.applicable);
   full.status = CalibrationStatus::kSolverFailure;
   v = LeaveOneDropOut(problem, FastOptions(), full, ValidationOptions{});
   EXPECT_FALSE(v.computed);
+  EXPECT_TRUE(v.applicable);  // asked for, two drops: the verdict says not_judged
+  EXPECT_FALSE(v.all_predicted());
   EXPECT_NE(v.skipped.find("solver_failure"), std::string::npos) << v.skipped;
   std::string why;
   ValidationOptions bad;
