@@ -28,17 +28,8 @@
 #include "study/study.h"
 
 namespace tdb::report {
-namespace {
 
-namespace fs = std::filesystem;
-namespace cal = tdb::calibration;
-
-constexpr double kZ95 = 1.959964;  // two-sided 95 % quantile of the normal distribution
-
-// Colours of the drops: the same drop has the same colour in every plot (measured points, simulated lines).
-const char* const kDropColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
-std::string DropColour(std::size_t drop) { return kDropColours[drop % (sizeof kDropColours / sizeof *kDropColours)]; }
-
+// the units of a calibrate report (kinds.h; report/calibrate_validation.cc uses them too)
 // For values (a displacement in µm, a force in kN, a temperature in °C).
 DisplayUnit ValueUnit(const std::string& si) {
   if (si == "m") return ShownIn("um");
@@ -54,6 +45,17 @@ DisplayUnit DifferenceUnit(const std::string& si) {
   if (si == "s") return ShownIn("ms");
   return AsSi(si);
 }
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace cal = tdb::calibration;
+
+constexpr double kZ95 = 1.959964;  // two-sided 95 % quantile of the normal distribution
+
+// Colours of the drops: the same drop has the same colour in every plot (measured points, simulated lines).
+const char* const kDropColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+std::string DropColour(std::size_t drop) { return kDropColours[drop % (sizeof kDropColours / sizeof *kDropColours)]; }
 
 std::string Shown(double si_value, const DisplayUnit& unit) { return Number(unit.Shown(si_value)); }
 

@@ -7,13 +7,10 @@
 // in the prediction and the band).
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <map>
-#include <sstream>
 
 #include <fmt/format.h>
 
-#include "cli/csv.h"
 #include "report/gnuplot.h"
 #include "report/kinds.h"
 
@@ -28,54 +25,31 @@ struct BandSeries {
   std::vector<double> t, measured, predicted, low, high;  // [s], [unit]
 };
 
-// Rows `drop,drop_name,channel,unit,t [s],measured,predicted,band_low,band_high,total_sd`; the numbers are read from
-// the end of the line (a drop's name may hold a comma, quoted).
-std::vector<BandSeries> ParseValidationCsv(const std::string& text) {
+// validation.csv (`drop,drop_name,channel,unit,t [s],measured,predicted,band_low,band_high,total_sd`) cut into its
+// held-out drops and channels: the rows come drop by drop and channel by channel in the order of summary.json's
+// "validation"."drops"[]."channels"[], `count` rows each (cli/calibrate_run.cc), which also names them. A table that
+// does not match (another run's file) gives what matched up to there.
+std::vector<BandSeries> SplitValidationCsv(const Table& table, const Json& validation) {
   std::vector<BandSeries> out;
-  std::map<std::pair<std::size_t, std::string>, std::size_t> index;
-  std::istringstream in(text);
-  std::string line;
-  std::getline(in, line);  // the header
-  while (std::getline(in, line)) {
-    const std::vector<std::string> cells = SplitCsvLine(line);
-    if (cells.size() < 10) continue;
-    const std::size_t n = cells.size();
-    double numbers[6];
-    bool numeric = true;
-    for (int k = 0; k < 6; ++k) {
-      const std::string& cell = cells[n - 6 + k];
-      char* end = nullptr;
-      numbers[k] = std::strtod(cell.c_str(), &end);
-      numeric = numeric && end != cell.c_str();
+  const std::vector<double>*drop = table.Column("drop"), *t = table.Column("t"), *measured = table.Column("measured"),
+  *predicted = table.Column("predicted"), *low = table.Column("band_low"), *high = table.Column("band_high");
+  if (!drop || !t || !measured || !predicted || !low || !high) return out;
+  std::size_t row = 0;
+  for (const Json& d : validation.value("drops", Json::array()))
+    for (const Json& c : d.value("channels", Json::array())) {
+      const std::size_t count = c.value("count", std::size_t{0}), index = d.value("drop", std::size_t{0});
+      if (row + count > table.rows() || (count > 0 && (*drop)[row] != static_cast<double>(index))) return out;
+      BandSeries s{index, d.value("drop_name", std::string()), c.value("channel", std::string()),
+                   c.value("unit", std::string()), {}, {}, {}, {}, {}};
+      auto cut = [&](const std::vector<double>* column) {
+        return std::vector<double>(column->begin() + static_cast<std::ptrdiff_t>(row),
+                                   column->begin() + static_cast<std::ptrdiff_t>(row + count));
+      };
+      s.t = cut(t), s.measured = cut(measured), s.predicted = cut(predicted), s.low = cut(low), s.high = cut(high);
+      row += count;
+      out.push_back(std::move(s));
     }
-    char* end = nullptr;
-    const unsigned long drop = std::strtoul(cells[0].c_str(), &end, 10);
-    if (!numeric || end == cells[0].c_str()) continue;
-    std::string name = cells[1];
-    for (std::size_t k = 2; k + 8 < n; ++k) name += "," + cells[k];
-    const auto key = std::make_pair(static_cast<std::size_t>(drop), cells[n - 8]);
-    auto found = index.find(key);
-    if (found == index.end()) {
-      found = index.emplace(key, out.size()).first;
-      out.push_back({key.first, name, key.second, cells[n - 7], {}, {}, {}, {}, {}});
-    }
-    BandSeries& s = out[found->second];
-    s.t.push_back(numbers[0]);
-    s.measured.push_back(numbers[1]);
-    s.predicted.push_back(numbers[2]);
-    s.low.push_back(numbers[3]);
-    s.high.push_back(numbers[4]);
-  }
   return out;
-}
-
-// a displacement in µm, a force in kN, a temperature in °C, a time in ms (as the report's trace plots)
-DisplayUnit ShownUnit(const std::string& si) {
-  if (si == "m") return ShownIn("um");
-  if (si == "N") return ShownIn("kN");
-  if (si == "K") return ShownIn("degC");
-  if (si == "s") return ShownIn("ms");
-  return AsSi(si);
 }
 
 std::string DropText(std::size_t drop, const std::string& name) {
@@ -85,19 +59,12 @@ std::string DropText(std::size_t drop, const std::string& name) {
 constexpr std::size_t kMeasuredPoints = 300;  // as the trace plots: a light SVG that still shows every bounce
 constexpr std::size_t kBandPoints = 1200;
 
-// For differences (the deviation from the prediction, offsets): no temperature offset, forces in N (the noise's).
-DisplayUnit DifferenceUnit(const std::string& si) {
-  if (si == "m") return ShownIn("um");
-  if (si == "s") return ShownIn("ms");
-  return AsSi(si);
-}
-
 // One held-out drop and channel: the recording's deviation from the prediction (points) inside the band's (shaded),
 // in the channel's difference unit, where a band of a few sigmas shows (on the channel's own scale of a 120 kN
 // impact a 400 N band is a line's width); the predicted curve itself faint on the right axis, to tell where in the
 // bounce a deviation lies.
 std::string DeviationPlot(const BandSeries& s, bool predicted) {
-  const DisplayUnit unit = DifferenceUnit(s.unit), value_unit = ShownUnit(s.unit);
+  const DisplayUnit unit = DifferenceUnit(s.unit), value_unit = ValueUnit(s.unit);
   const std::vector<std::size_t> rows = Thin(s.t.size(), kBandPoints), points = Thin(s.t.size(), kMeasuredPoints);
   std::vector<double> low, high, deviation, t_band = Pick(s.t, rows, 1e3), t_points = Pick(s.t, points, 1e3);
   for (std::size_t i : rows) low.push_back(unit.scale * (s.low[i] - s.predicted[i])), high.push_back(unit.scale * (s.high[i] - s.predicted[i]));
@@ -201,7 +168,7 @@ std::string CalibrateValidationHtml(const fs::path& folder, const Json& calibrat
     for (const Json& c : d.value("channels", Json::array()))
       channel_ok[{d.value("drop", std::size_t{0}), c.value("channel", std::string())}] = c.value("predicted", false);
   std::vector<std::string> svgs;
-  for (const BandSeries& s : ParseValidationCsv(*text)) {
+  for (const BandSeries& s : SplitValidationCsv(ParseCsv(*text), v)) {
     const auto found = channel_ok.find({s.drop, s.channel});
     svgs.push_back(DeviationPlot(s, found == channel_ok.end() || found->second));
   }

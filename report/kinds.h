@@ -53,6 +53,11 @@ KindReport OptimizeReport(const std::filesystem::path& folder, const Study& stud
 // The Pareto section of an optimize report ("" when the run computed no front); adds its plots to `plots`.
 std::string ParetoHtml(const Study& study, const Json& optimize, int* plots);
 KindReport CalibrateReport(const std::filesystem::path& folder, const Study& study, const Json& summary);
+// How a calibrate report shows a channel of SI unit `si`: its values (a displacement in µm, a force in kN, a
+// temperature in °C, a time in ms) and its differences (residuals, offsets, RMS: no temperature offset, forces in N,
+// where the sensor noise is). Other units as they stand.
+DisplayUnit ValueUnit(const std::string& si);
+DisplayUnit DifferenceUnit(const std::string& si);
 // The "Leave-one-drop-out validation" section of a calibrate report from summary.json's "calibrate" object and
 // validation.csv ("" when the summary has no validation); adds its plots to `plots`, a missing validation.csv to
 // `missing` (report/calibrate_validation.cc).
