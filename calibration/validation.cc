@@ -381,6 +381,10 @@ ValidationResult LeaveOneDropOut(const CalibrationProblem& problem, const Calibr
     result.skipped = "one drop: nothing to hold out";
     return result;
   }
+  if (problem.time_series.empty()) {
+    result.skipped = "no time-series term: only time series are scored, not features";
+    return result;
+  }
   result.applicable = true;
   if (!full.ok() || full.estimates.size() != problem.parameters.size()) {
     result.skipped = std::string("the fit reached no estimate (") + CalibrationStatusName(full.status) + ")";

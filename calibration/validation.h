@@ -118,11 +118,12 @@ struct HeldOutDrop {
 };
 
 struct ValidationResult {
-  // asked for and possible in principle: mode leave_one_drop_out and two drops or more (then a fit without an
-  // estimate leaves it applicable but not computed)
+  // asked for and possible in principle: mode leave_one_drop_out, two drops or more and a time-series term (then a
+  // fit without an estimate leaves it applicable but not computed; a held-out drop no time series applies to is
+  // "not scored", which counts as not predicted)
   bool applicable = false;
   bool computed = false;
-  std::string skipped;  // why not computed (mode none, one drop, the full fit gave no estimate)
+  std::string skipped;  // why not computed (mode none, one drop, no time series, the full fit gave no estimate)
   ValidationOptions options;
   std::vector<HeldOutDrop> drops;
   long simulations = 0;
