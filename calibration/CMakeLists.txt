@@ -13,7 +13,8 @@ add_library(tdb_calibration STATIC
   problem.cc
   posterior.cc
   profile.cc
-  synthetic_data.cc)
+  synthetic_data.cc
+  validation.cc)
 add_library(tdb::calibration ALIAS tdb_calibration)
 target_link_libraries(tdb_calibration PUBLIC tdb::core PRIVATE Ceres::ceres)
 tdb_warnings(tdb_calibration)

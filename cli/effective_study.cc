@@ -353,6 +353,7 @@ calibrate:
   loss: {kind: none}                         # none | huber | cauchy (with scale: in sigmas) against outliers
   max_iterations: 30                         # Levenberg-Marquardt iterations
   relative_tolerance: 1e-6                   # integrator tolerance of every fitted simulation (smooth differences)
+  validation: {kind: leave_one_drop_out, samples: 32}   # or none: fit on all but one drop, predict the held-out one
 )";
 
 std::string CalibrateSectionYaml(const CalibrateDefinition* definition) {
@@ -406,6 +407,8 @@ std::string CalibrateSectionYaml(const CalibrateDefinition* definition) {
   if (o.posterior.steps > 0)
     out += fmt::format("  posterior: {{steps: {}, walkers: {}, burn_in: {}, seed: {}}}\n", o.posterior.steps,
                        o.posterior.walkers, Num(o.posterior.burn_in), o.posterior.seed);
+  const cal::ValidationOptions& v = definition->validation;
+  out += fmt::format("  validation: {{kind: {}, samples: {}, seed: {}}}\n", cal::ValidationModeName(v.mode), v.samples, v.seed);
   return out;
 }
 

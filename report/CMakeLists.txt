@@ -4,6 +4,7 @@
 add_library(tdb_report STATIC
   calibrate.cc
   calibrate_posterior.cc
+  calibrate_validation.cc
   compare.cc
   gnuplot.cc
   html.cc

@@ -30,17 +30,8 @@
 #include "study/study.h"
 
 namespace tdb::report {
-namespace {
 
-namespace fs = std::filesystem;
-namespace cal = tdb::calibration;
-
-constexpr double kZ95 = 1.959964;  // two-sided 95 % quantile of the normal distribution
-
-// Colours of the drops: the same drop has the same colour in every plot (measured points, simulated lines).
-const char* const kDropColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
-std::string DropColour(std::size_t drop) { return kDropColours[drop % (sizeof kDropColours / sizeof *kDropColours)]; }
-
+// the units of a calibrate report (kinds.h; report/calibrate_validation.cc uses them too)
 // For values (a displacement in µm, a force in kN, a temperature in °C).
 DisplayUnit ValueUnit(const std::string& si) {
   if (si == "m") return ShownIn("um");
@@ -56,6 +47,17 @@ DisplayUnit DifferenceUnit(const std::string& si) {
   if (si == "s") return ShownIn("ms");
   return AsSi(si);
 }
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace cal = tdb::calibration;
+
+constexpr double kZ95 = 1.959964;  // two-sided 95 % quantile of the normal distribution
+
+// Colours of the drops: the same drop has the same colour in every plot (measured points, simulated lines).
+const char* const kDropColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+std::string DropColour(std::size_t drop) { return kDropColours[drop % (sizeof kDropColours / sizeof *kDropColours)]; }
 
 std::string Shown(double si_value, const DisplayUnit& unit) { return Number(unit.Shown(si_value)); }
 
@@ -767,6 +769,8 @@ KindReport CalibrateReport(const fs::path& folder, const Study& study, const Jso
     if (have_result) body += ResidualTableHtml(c);
   }
   if (have_result && !c.value("features", Json::array()).empty()) body += "<h2>Features</h2>\n" + FeaturesHtml(c);
+  int validation_plots = 0;
+  if (have_result) body += CalibrateValidationHtml(folder, c, &validation_plots, &report.missing);
 
   std::vector<std::string> cost_svgs;
   if (have_result) {
@@ -776,7 +780,8 @@ KindReport CalibrateReport(const fs::path& folder, const Study& study, const Jso
             PlotsHtml(cost_svgs) + "</div>\n";
   }
   report.plots = static_cast<int>(trace_svgs.size() + residual_svgs.size() + cost_svgs.size() + profile_svgs.size() +
-                                   posterior_svgs.size());
+                                   posterior_svgs.size()) +
+                 validation_plots;
 
   if (definition) body += "<h2>What the study fits</h2>\n" + ProblemHtml(*definition);
   body += "<h2>Inputs</h2>\n<p>The base model: every key of the effective study, in SI and in engineering units. The fit replaces the fitted keys "

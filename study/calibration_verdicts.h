@@ -4,10 +4,12 @@
 #ifndef TDB_STUDY_CALIBRATION_VERDICTS_H_
 #define TDB_STUDY_CALIBRATION_VERDICTS_H_
 
+#include <optional>
 #include <vector>
 
 #include "calibration/calibration.h"
 #include "calibration/problem.h"
+#include "calibration/validation.h"
 #include "study/verdicts.h"
 
 namespace tdb::study {
@@ -34,6 +36,12 @@ VerdictState NormalizedRmsState(double lowest, double highest);
 // `failed_simulations`; everything else is not_judged, with the reason.
 std::vector<Verdict> JudgeCalibration(const calibration::CalibrationProblem& problem,
                                       const calibration::CalibrationResult& result);
+
+// The leave-one-drop-out validation (calibration/validation.h) as one verdict, `validation`, appended after
+// JudgeCalibration's: pass when every held-out drop is predicted within its band, review when one is not (or could
+// not be scored), not_judged when the fit reached no estimate. None (nullopt) when the validation does not apply
+// (one drop, or validation: none), so that it does not turn a single drop's verdict into not_judged.
+std::optional<Verdict> ValidationVerdict(const calibration::ValidationResult& validation);
 
 }  // namespace tdb::study
 
