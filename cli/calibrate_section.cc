@@ -162,6 +162,8 @@ void ParsePosteriorKeys(const YamlNode& section, cal::CalibrationOptions* option
   if (const YamlNode* n = posterior->Find("burn_in"))
     o.burn_in = Quantity(*n, Dimension::kDimensionless, Range{0.0, false, 0.9, false, "in [0, 0.9] (a fraction of the steps)"});
   if (const YamlNode* n = posterior->Find("seed")) o.seed = static_cast<std::uint32_t>(Integer(*n, 0, 4294967295L));
+}
+
 // calibrate.validation: leave_one_drop_out (the default: a no-op with one drop), none, or {kind, samples, seed}
 // (calibration/validation.h).
 void ParseValidationKeys(const YamlNode& section, cal::ValidationOptions* validation) {
