@@ -10,7 +10,9 @@
 
 #include <Eigen/Dense>
 
+#include "core/channel_sensitivities.h"
 #include "core/parallel_for.h"
+#include "core/sensitivity_probe.h"
 
 namespace tdb::calibration::internal {
 namespace {
@@ -107,6 +109,82 @@ std::vector<double> Evaluator::Residuals(std::size_t d, const TimeSeries& series
       return {};
     }
   return r;
+}
+
+bool Evaluator::SensitivitiesApply(std::size_t d) const {
+  const DropSetup& drop = setup_.drops[d];
+  if (!drop.features.empty() || drop.series.empty()) return false;
+  for (std::size_t index : drop.series)
+    if (!StateChannelIndex(setup_.series[index].channel)) return false;
+  return true;
+}
+
+SensitivityOutcome Evaluator::RunSensitivities(std::size_t d, const std::vector<double>& u) const {
+  SensitivityOutcome outcome;
+  ++simulations_;
+  const std::size_t p = problem_.parameters.size();
+  const DropSetup& drop = setup_.drops[d];
+  std::string why;
+  try {
+    ModelParameters nominal;
+    std::vector<ParameterPerturbation> perturbations(p);
+    bool built = BuildModel(d, u.data(), &nominal, &why);
+    for (std::size_t j = 0; j < p && built; ++j) {
+      std::vector<double> shifted = u;
+      shifted[j] = u[j] + kSensitivityStep;
+      built = BuildModel(d, shifted.data(), &perturbations[j].plus, &why);
+      shifted[j] = u[j] - kSensitivityStep;
+      built = built && BuildModel(d, shifted.data(), &perturbations[j].minus, &why);
+      perturbations[j].name = problem_.parameters[j].name;
+      perturbations[j].step = kSensitivityStep;
+    }
+    if (built) {
+      SensitivityProbeOptions probe;
+      for (std::size_t index : drop.series) {
+        const std::string& channel = setup_.series[index].channel;
+        if (std::find(probe.channels.begin(), probe.channels.end(), channel) == probe.channels.end())
+          probe.channels.push_back(channel);
+      }
+      const DropSensitivities s = SimulateSensitivities(nominal, perturbations, drop.options, probe);
+      if (s.ok()) {
+        outcome.jacobian.resize(static_cast<Eigen::Index>(drop.count), static_cast<Eigen::Index>(p));
+        outcome.jacobian.setZero();
+        const double end = s.times.empty() ? 0.0 : s.times.back();
+        for (std::size_t index : drop.series) {
+          const SeriesTerm& term = setup_.series[index];
+          const auto channel = std::find_if(s.channels.begin(), s.channels.end(),
+                                            [&](const ChannelSensitivity& c) { return c.name == term.channel; });
+          for (std::size_t i = 0; i < term.times.size() && why.empty(); ++i) {
+            if (term.times[i] > end + 1e-12) {
+              why = "the sensitivities ended at " + Num(end) + " s, before the measured time " + Num(term.times[i]);
+              break;
+            }
+            for (std::size_t j = 0; j < p; ++j)
+              outcome.jacobian(static_cast<Eigen::Index>(term.first - drop.first + i), static_cast<Eigen::Index>(j)) =
+                  InterpolateLinear(s.times, channel->derivatives[j], term.times[i]) / term.sigma;
+          }
+        }
+        if (why.empty() && !outcome.jacobian.allFinite()) why = "a sensitivity is not finite";
+        outcome.ok = why.empty();
+        outcome.times = s.times;
+      } else {
+        why = std::string(SimulationStatusName(s.status)) + ": " + s.message;
+      }
+    }
+  } catch (const std::exception& e) {
+    outcome.ok = false;
+    why = e.what();
+  } catch (...) {
+    outcome.ok = false;
+    why = "unknown exception";
+  }
+  if (!outcome.ok) {
+    outcome.failure = Describe(d, u) + " (sensitivities): " + why;
+    ++failures_;
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_failure_ = outcome.failure;
+  }
+  return outcome;
 }
 
 std::string Evaluator::Describe(std::size_t d, const std::vector<double>& u) const {
@@ -221,7 +299,12 @@ const CachedPoint* DropsCostFunction::PointLocked(const std::vector<double>& u, 
 bool DropsCostFunction::Complete(CachedPoint* point, bool with_jacobian) const {
   const std::size_t p = setup_.parameters, n_drops = setup_.drops.size();
   const bool need_centre = point->results.empty();
-    // the differences per coordinate: +h and -h, or one side at a bound
+  // the drops whose rows come from forward sensitivities (the others, and any whose sensitivities fail, from
+  // differences)
+  std::vector<bool> by_sensitivity(n_drops, false);
+  if (with_jacobian && options_.jacobian == JacobianMethod::kSensitivities)
+    for (std::size_t d = 0; d < n_drops; ++d) by_sensitivity[d] = evaluator_.SensitivitiesApply(d);
+  // the differences per coordinate: +h and -h, or one side at a bound
   std::vector<double> plus_step(p, 0.0), minus_step(p, 0.0);
   if (with_jacobian) {
     for (std::size_t j = 0; j < p; ++j) {
@@ -239,32 +322,48 @@ bool DropsCostFunction::Complete(CachedPoint* point, bool with_jacobian) const {
       }
     }
   }
-  // the task list: centre per drop, then per coordinate and drop the + and - points
+  // the task list: the sensitivity integrations first (the longest), the centre per drop, then per coordinate
+  // and drop the + and - points of the differences
   struct Task {
     std::size_t drop;
-    int coordinate;  // -1 = centre
+    int coordinate;  // -1 = centre, -2 = sensitivities
     double step;     // signed
   };
+  constexpr int kCentre = -1, kSensitivities = -2;
   std::vector<Task> tasks;
-  for (std::size_t d = 0; d < n_drops && need_centre; ++d) tasks.push_back({d, -1, 0.0});
+  auto add_differences = [&](std::size_t d) {
+    for (std::size_t j = 0; j < p; ++j) {
+      if (plus_step[j] > 0) tasks.push_back({d, static_cast<int>(j), plus_step[j]});
+      if (minus_step[j] > 0) tasks.push_back({d, static_cast<int>(j), -minus_step[j]});
+    }
+  };
+  for (std::size_t d = 0; d < n_drops; ++d)
+    if (by_sensitivity[d]) tasks.push_back({d, kSensitivities, 0.0});
+  for (std::size_t d = 0; d < n_drops && need_centre; ++d) tasks.push_back({d, kCentre, 0.0});
   if (with_jacobian)
-    for (std::size_t j = 0; j < p; ++j)
-      for (std::size_t d = 0; d < n_drops; ++d) {
-        if (plus_step[j] > 0) tasks.push_back({d, static_cast<int>(j), plus_step[j]});
-        if (minus_step[j] > 0) tasks.push_back({d, static_cast<int>(j), -minus_step[j]});
-      }
+    for (std::size_t d = 0; d < n_drops; ++d)
+      if (!by_sensitivity[d]) add_differences(d);
   std::vector<SimulationOutcome> outcomes(tasks.size());
-  ParallelFor(tasks.size(), evaluator_.threads(), [&](std::size_t k) {
-    std::vector<double> u = point->u;
-    if (tasks[k].coordinate >= 0) u[tasks[k].coordinate] += tasks[k].step;
-    outcomes[k] = evaluator_.Run(tasks[k].drop, u);
-  });
+  std::vector<SensitivityOutcome> sensitivities(n_drops);
+  auto run = [&](std::size_t first) {
+    ParallelFor(tasks.size() - first, evaluator_.threads(), [&](std::size_t i) {
+      const Task& task = tasks[first + i];
+      if (task.coordinate == kSensitivities) {
+        sensitivities[task.drop] = evaluator_.RunSensitivities(task.drop, point->u);
+        return;
+      }
+      std::vector<double> u = point->u;
+      if (task.coordinate >= 0) u[task.coordinate] += task.step;
+      outcomes[first + i] = evaluator_.Run(task.drop, u);
+    });
+  };
+  run(0);
   // centre
   if (need_centre) {
     point->results.resize(n_drops);
     point->residuals.resize(static_cast<Eigen::Index>(setup_.residuals));
     for (std::size_t k = 0; k < tasks.size(); ++k) {
-      if (tasks[k].coordinate >= 0) continue;
+      if (tasks[k].coordinate != kCentre) continue;
       if (!outcomes[k].ok) {
         point->results.clear();
         return false;
@@ -275,10 +374,32 @@ bool DropsCostFunction::Complete(CachedPoint* point, bool with_jacobian) const {
     }
   }
   if (!with_jacobian) return true;
+  // a drop whose sensitivities failed, or ran on another output grid than the centre's (a decimated record):
+  // differences after all
+  const std::size_t first_fallback = tasks.size();
+  for (std::size_t d = 0; d < n_drops; ++d) {
+    if (!by_sensitivity[d]) continue;
+    const Channel* time = point->results[d] ? point->results[d]->series.Find("t") : nullptr;
+    const std::vector<double>& grid = sensitivities[d].times;
+    bool same_grid = time && time->values.size() == grid.size();
+    for (std::size_t i = 0; same_grid && i < grid.size(); ++i)
+      same_grid = std::abs(time->values[i] - grid[i]) <= 1e-12 * std::max(1.0, std::abs(grid[i]));
+    if (sensitivities[d].ok && same_grid) continue;
+    by_sensitivity[d] = false;
+    add_differences(d);
+  }
+  outcomes.resize(tasks.size());
+  if (tasks.size() > first_fallback) run(first_fallback);
   // differences: pair up + and - per (coordinate, drop); one-sided with the centre when a side is missing
   Eigen::MatrixXd jacobian(static_cast<Eigen::Index>(setup_.residuals), static_cast<Eigen::Index>(p));
-  for (std::size_t j = 0; j < p; ++j) {
-    for (std::size_t d = 0; d < n_drops; ++d) {
+  for (std::size_t d = 0; d < n_drops; ++d) {
+    const DropSetup& drop = setup_.drops[d];
+    if (by_sensitivity[d]) {
+      jacobian.middleRows(static_cast<Eigen::Index>(drop.first), static_cast<Eigen::Index>(drop.count)) =
+          sensitivities[d].jacobian;
+      continue;
+    }
+    for (std::size_t j = 0; j < p; ++j) {
       const SimulationOutcome *plus = nullptr, *minus = nullptr;
       double h_plus = 0, h_minus = 0;
       for (std::size_t k = 0; k < tasks.size(); ++k) {
@@ -286,7 +407,6 @@ bool DropsCostFunction::Complete(CachedPoint* point, bool with_jacobian) const {
         if (tasks[k].step > 0) plus = &outcomes[k], h_plus = tasks[k].step;
         if (tasks[k].step < 0) minus = &outcomes[k], h_minus = -tasks[k].step;
       }
-      const DropSetup& drop = setup_.drops[d];
       for (std::size_t i = 0; i < drop.count; ++i) {
         const double centre = point->residuals(drop.first + i);
         double derivative;

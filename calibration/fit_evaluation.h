@@ -30,6 +30,15 @@ struct SimulationOutcome {
   std::string failure;  // drop, parameter values and reason when !ok
 };
 
+// The residual rows of one drop differentiated by the model coordinates through the simulator's forward
+// sensitivities (Evaluator::RunSensitivities).
+struct SensitivityOutcome {
+  bool ok = false;
+  Eigen::MatrixXd jacobian;   // d r / d u of the drop's rows (count x p), raw (without offsets)
+  std::vector<double> times;  // [s] the sensitivity integration's output grid (the centre's must be the same)
+  std::string failure;        // drop, parameter values and reason when !ok
+};
+
 // Builds the model of a drop at given model coordinates, simulates it and computes its residuals; counts the
 // simulations and failures. Re-entrant: Run may be called from several threads.
 class Evaluator {
@@ -44,6 +53,17 @@ class Evaluator {
   // Raw normalized residuals (simulated - measured) / sigma of drop d, without offsets; empty with `why` set
   // when a channel is not simulated or the run ended too early.
   std::vector<double> Residuals(std::size_t d, const TimeSeries& series, std::string* why) const;
+  // Whether drop d's rows can be differentiated by forward sensitivities: time-series terms only (no features),
+  // each on a channel that is a function of the state alone (core/channel_sensitivities.h).
+  bool SensitivitiesApply(std::size_t d) const;
+  // The Jacobian of drop d's rows at u from one integration with the p forward sensitivities (each parameter by
+  // the models at u_j +- kSensitivityStep, for the difference quotients of the right-hand side): d r_i / d u_j =
+  // (d c / d u_j)(t_i) / sigma, the channel's derivatives interpolated at the measured times as Residuals
+  // interpolates the channel. Counts as one simulation. Never throws.
+  SensitivityOutcome RunSensitivities(std::size_t d, const std::vector<double>& u) const;
+  // [fitted coordinate] the half step of those models: far below any effect of the parameter on the drop, far
+  // above the round-off of a right-hand side (relative 1e-6 of a log-scaled value)
+  static constexpr double kSensitivityStep = 1e-6;
 
   int threads() const { return threads_; }
   long simulations() const { return simulations_; }
@@ -73,7 +93,9 @@ struct CachedPoint {
 
 // The whole fit as one Ceres residual block over one parameter block (model coordinates, then offsets). Each
 // evaluation simulates every drop in parallel threads; the Jacobian by central differences of the
-// simulations (one-sided at a bound or when one side fails), the offsets' columns analytically. The robust
+// simulations (one-sided at a bound or when one side fails) or, with JacobianMethod::kSensitivities, by the
+// forward sensitivities of each drop that allows them (a drop whose sensitivities fail falls back to the
+// differences), the offsets' columns analytically. The robust
 // loss is applied inside, per residual, as r~ = sign(r) sqrt(rho(r^2)) so that 1/2 |r~|^2 = 1/2 sum rho(r_i^2)
 // (a Ceres loss on the single block would act on the whole sum). A few evaluated points are cached by their
 // model coordinates, so Ceres' repeated evaluations (Jacobian after an accepted candidate, the covariance)

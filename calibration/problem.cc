@@ -26,6 +26,22 @@ std::optional<RobustLoss> RobustLossFromName(const std::string& name) {
   return std::nullopt;
 }
 
+const char* JacobianMethodName(JacobianMethod method) {
+  switch (method) {
+    case JacobianMethod::kSensitivities:
+      return "sensitivities";
+    case JacobianMethod::kCentralDifferences:
+      return "central_differences";
+  }
+  return "unknown";
+}
+
+std::optional<JacobianMethod> JacobianMethodFromName(const std::string& name) {
+  for (JacobianMethod method : {JacobianMethod::kSensitivities, JacobianMethod::kCentralDifferences})
+    if (name == JacobianMethodName(method)) return method;
+  return std::nullopt;
+}
+
 bool CalibrationOptions::IsValid(std::string* why) const {
   std::ostringstream out;
   if (!(loss_scale > 0) || !std::isfinite(loss_scale))

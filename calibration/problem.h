@@ -94,6 +94,17 @@ enum class RobustLoss {
 const char* RobustLossName(RobustLoss loss);  // "none", "huber", "cauchy"
 std::optional<RobustLoss> RobustLossFromName(const std::string& name);
 
+// How the residual Jacobian's columns of the model parameters are computed (CalibrationOptions::jacobian).
+enum class JacobianMethod {
+  // the simulator's forward sensitivities (core/sensitivity_probe.h): exact to the integrator tolerance, one
+  // integration with p sensitivities per drop; drops with feature residuals or a channel that is not a function
+  // of the state alone (StateChannelNames) take central differences
+  kSensitivities,
+  kCentralDifferences,  // 2 p extra simulations per drop at difference_step
+};
+const char* JacobianMethodName(JacobianMethod method);  // "sensitivities", "central_differences"
+std::optional<JacobianMethod> JacobianMethodFromName(const std::string& name);
+
 struct CalibrationOptions {
   RobustLoss loss = RobustLoss::kNone;
   double loss_scale = 3.0;  // [-] > 0; a, in sigmas: normalized residuals beyond it are down-weighted
@@ -113,6 +124,8 @@ struct CalibrationOptions {
   // parameter without effect (tdb.balls.radial_damping) shows a spurious sensitivity that caps its relative
   // standard error at ~100 % with a step of 0.01 (on the edge of the identifiability limit) and ~450 % with 0.05.
   double difference_step = 0.05;
+  // the Jacobian of the model parameters' columns (the offsets' are analytic either way)
+  JacobianMethod jacobian = JacobianMethod::kCentralDifferences;
   // [-] [0, 1e-2]; CVODES relative tolerance for every simulation of the fit; 0 = each drop's own
   // SimulationOptions. Measured on a 45 ms axial bounce: at 1e-4 (the simulator's default) neighbouring
   // parameter values differ by integrator noise of ~200 N rms in axial_force, far more than the whole effect

@@ -132,7 +132,7 @@ void ParseProfileKeys(const YamlNode& section, cal::CalibrationOptions* options)
 const std::vector<std::string>& CalibrateSectionKeys() {
   static const std::vector<std::string> keys = {"drops",    "parameters",     "time_series",        "features",
                                                 "loss",     "max_iterations", "relative_tolerance", "threads",
-                                                "profile"};
+                                                "profile",  "jacobian"};
   return keys;
 }
 
@@ -307,6 +307,8 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
         Quantity(*n, Dimension::kDimensionless,
                  Range{0.0, false, 1e-2, false, "in [0, 1e-2] (0: the study's simulation.relative_tolerance)"});
   if (const YamlNode* n = section.Find("threads")) options.threads = static_cast<int>(Integer(*n, 0));
+  if (const YamlNode* n = section.Find("jacobian"))
+    options.jacobian = *cal::JacobianMethodFromName(OneOf(*n, {"sensitivities", "central_differences"}));
   ParseProfileKeys(section, &options);
 
   // the recordings, and how far each drop is simulated: its explicit duration, else the recording's length (its

@@ -2,6 +2,7 @@
 add_library(tdb_core STATIC
   bearing_capacity.cc
   bearing_drag.cc
+  channel_sensitivities.cc
   contact_laws.cc
   end_face_friction.cc
   drop_recorder.cc

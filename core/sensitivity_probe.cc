@@ -8,6 +8,7 @@
 #include <cmath>
 #include <exception>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include <Eigen/Core>
@@ -15,6 +16,7 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 
+#include "core/channel_sensitivities.h"
 #include "core/cvodes_common.h"
 #include "core/metrics.h"
 #include "core/serial_vector_ops.h"
@@ -275,6 +277,16 @@ DropSensitivities SimulateSensitivities(const ModelParameters& nominal,
     return result;
   };
   if (n == 0) return refuse("no parameters to differentiate by");
+  std::vector<int> channel_index;
+  for (const std::string& name : probe.channels) {
+    const std::optional<int> index = StateChannelIndex(name);
+    if (!index) return refuse("'" + name + "' is not a channel the sensitivities record (a function of the state alone)");
+    channel_index.push_back(*index);
+    ChannelSensitivity channel;
+    channel.name = name;
+    channel.derivatives.assign(n, {});
+    result.channels.push_back(std::move(channel));
+  }
   for (const ParameterPerturbation& p : parameters)
     if (!(p.step > 0)) return refuse(p.name + ": the difference step must be > 0");
   // the probe integrates in full, as Simulate does up to 2 s (docs/MODEL.md §14.3)
@@ -366,6 +378,28 @@ DropSensitivities SimulateSensitivities(const ModelParameters& nominal,
       const Eigen::Vector2d d = along + by_parameter;
       d_radial[j].push_back(d[0]);
       d_axial[j].push_back(d[1]);
+    }
+    if (!channel_index.empty()) {
+      // the channels and (dc/dy) s_j + dc/dp_j, each quotient kept inside the contact modes (ProbeData::InMode)
+      auto channels = [](const TouchdownModel& m, const double* x, const ContactModes& with) {
+        return EvaluateStateChannels(m, x, with);
+      };
+      const StateChannelValues value = channels(model, y, data.modes);
+      result.times.push_back(t);
+      for (std::size_t c = 0; c < channel_index.size(); ++c) result.channels[c].values.push_back(value[channel_index[c]]);
+      for (std::size_t j = 0; j < n; ++j) {
+        const StateChannelValues along = data.Directional<kStateChannelCount>(
+            y, N_VGetArrayPointer(sens[j]), [&](const double* x) { return channels(model, x, data.modes); },
+            data.modes);
+        const ContactModes up = data.PerturbedModes(j, 1), down = data.PerturbedModes(j, -1);
+        const bool plus_in = ProbeData::InMode(*data.plus[j], y, up);
+        const bool minus_in = ProbeData::InMode(*data.minus[j], y, down);
+        const StateChannelValues by_parameter = ProbeData::Quotient<StateChannelValues>(
+            channels(*data.plus[j], y, up), plus_in, channels(*data.minus[j], y, down), minus_in,
+            [&] { return value; }, data.steps[j]);
+        for (std::size_t c = 0; c < channel_index.size(); ++c)
+          result.channels[c].derivatives[j].push_back(along[channel_index[c]] + by_parameter[channel_index[c]]);
+      }
     }
     for (int node = 0; node < kThermalNodes; ++node) {
       const double rise = y[kFirstTemperature + node];

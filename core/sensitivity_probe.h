@@ -14,8 +14,12 @@
 // variables), so that every derivative is with respect to what the caller varies. Only what a gradient of the
 // smooth metrics needs is recorded: the KS aggregates of the contact forces on the output grid (as Simulate
 // computes them) and the largest temperature rise of each node, with their derivatives, and the growth of the
-// sensitivities along the drop. No multiscale speed-up, no end conditions but the duration: a probe, not a second
-// simulator.
+// sensitivities along the drop; and, when asked (SensitivityProbeOptions::channels), the output channels that are
+// functions of the state (core/channel_sensitivities.h) with their derivatives on the output grid,
+//   dc/dp_j = (dc/dy) s_j + dc/dp_j,
+// the first term a directional difference quotient along s_j, the second one between the models at p_j +- h_j:
+// the residual Jacobian of a calibration (calibration/fit_evaluation.cc). No multiscale speed-up, no end
+// conditions but the duration: a probe, not a second simulator.
 #ifndef TDB_CORE_SENSITIVITY_PROBE_H_
 #define TDB_CORE_SENSITIVITY_PROBE_H_
 
@@ -50,6 +54,16 @@ struct SensitivityProbeOptions {
   bool central_differences = true;
   // [s] the sensitivity norms are sampled this often (the growth curve)
   double norm_interval = 1e-3;
+  // output channels to record with their derivatives on the output grid (StateChannelNames(); a name outside
+  // them is refused as invalid input); empty: none
+  std::vector<std::string> channels;
+};
+
+// One output channel on the output grid and its derivative by each parameter.
+struct ChannelSensitivity {
+  std::string name;
+  std::vector<double> values;                    // [channel unit] at DropSensitivities::times
+  std::vector<std::vector<double>> derivatives;  // [channel unit / parameter unit], one row per parameter
 };
 
 struct DropSensitivities {
@@ -62,6 +76,9 @@ struct DropSensitivities {
   // their derivatives, one entry per parameter [metric unit / parameter unit]
   std::vector<double> ks_radial_gradient, ks_axial_gradient;
   std::vector<std::array<double, kThermalNodes>> temperature_rise_gradient;
+  // the output grid as Simulate's (k output_interval, the last point at the duration) and the channels asked for
+  std::vector<double> times;  // [s]; empty when no channel was asked for
+  std::vector<ChannelSensitivity> channels;
   // growth of the sensitivities: at norm_times, the infinity norm of s_j over the state scales (one row per
   // parameter), [state scales / parameter unit]
   std::vector<double> norm_times;

@@ -1,0 +1,95 @@
+// The residual Jacobian of a calibration from the simulator's forward sensitivities (CalibrationOptions::jacobian
+// = sensitivities, calibration/fit_evaluation.cc) against a Richardson extrapolation of central differences of
+// the simulations, on a short axial bounce of the paper's rotor (the first impact and the rebound, 20 ms) at a
+// tight integrator tolerance (rtol 1e-10). The reference needs care: the differences' truncation is O(h^2)
+// (measured at the fit's step 0.05: 3e-3 for kappa, 4e-2 for the log-scaled stiffness, whose residuals are
+// strongly curved), the integrator's noise in a quotient grows as 1/h (kappa's column: 1.2e-4 at h = 0.005,
+// 2.4e-4 at 0.0025), so each column is extrapolated from two pairs of steps, (0.02, 0.01) and (0.01, 0.005), and
+// the sensitivities must agree with one of them. Measured: kappa 3.6e-5 (first pair), the stiffness 2.9e-5
+// (second pair), the damping 3.5e-5 and 5.6e-5.
+#include <cmath>
+#include <iostream>
+
+#include <Eigen/Core>
+#include <gtest/gtest.h>
+
+#include "calibration/fit_evaluation.h"
+#include "calibration/fit_setup.h"
+#include "calibration_test_support.h"
+
+namespace tdb::calibration {
+namespace {
+
+using namespace testing;
+using internal::DropsCostFunction;
+using internal::Evaluator;
+using internal::Setup;
+
+constexpr double kShortDrop = 0.02;  // [s] the first axial impact (at ~8 ms) and the rebound
+
+CalibrationProblem ShortBounce() {
+  CalibrationProblem problem;
+  problem.drops.push_back(SyntheticAxialDrop(0.3e-3, 5, kShortDrop));
+  // off the truth (0.1 s/m, 1e9 N/m): the residuals are not noise alone
+  FittedParameter damping;
+  damping.name = "tdb.support.axial_damping";
+  damping.unit = "N*s/m";
+  damping.apply = [](ModelParameters* m, double v) { m->tdb.support.axial_damping = v; };
+  damping.initial = 2e5;
+  damping.lower = 1e3;
+  damping.upper = 1e7;
+  damping.log_scale = true;
+  problem.parameters = {Kappa(0.2), SupportAxialStiffness(2e9), damping};
+  AddAxialResiduals(&problem);
+  return problem;
+}
+
+// The raw residual Jacobian d r / d u (model coordinates) at the initial values by `method`.
+Eigen::MatrixXd Jacobian(const CalibrationProblem& problem, CalibrationOptions options, JacobianMethod method,
+                         double step = 0.05) {
+  options.jacobian = method;
+  options.difference_step = step;
+  Setup setup;
+  std::string why;
+  if (!internal::BuildSetup(problem, options, &setup, &why)) throw std::runtime_error(why);
+  Evaluator evaluator(problem, setup, 1);
+  DropsCostFunction cost(problem, setup, options, evaluator);
+  std::vector<double> u;
+  for (const FittedParameter& p : problem.parameters) u.push_back(internal::ToFitted(p, p.initial));
+  const internal::CachedPoint* point = cost.Point(u, true);
+  if (!point) throw std::runtime_error("the Jacobian failed: " + evaluator.last_failure());
+  return point->jacobian;
+}
+
+double ColumnError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& reference, Eigen::Index j) {
+  return (a.col(j) - reference.col(j)).norm() / reference.col(j).norm();
+}
+
+TEST(SensitivityJacobian, AgreesWithExtrapolatedCentralDifferences) {
+  const CalibrationProblem problem = ShortBounce();
+  CalibrationOptions options;
+  options.relative_tolerance = 1e-10;
+  options.threads = 2;
+  const Eigen::MatrixXd exact = Jacobian(problem, options, JacobianMethod::kSensitivities);
+  // Richardson: D(h) = D + c h^2 + O(h^4), so (4 D(h/2) - D(h)) / 3 = D + O(h^4)
+  const Eigen::MatrixXd d1 = Jacobian(problem, options, JacobianMethod::kCentralDifferences, 0.02);
+  const Eigen::MatrixXd d2 = Jacobian(problem, options, JacobianMethod::kCentralDifferences, 0.01);
+  const Eigen::MatrixXd d3 = Jacobian(problem, options, JacobianMethod::kCentralDifferences, 0.005);
+  const Eigen::MatrixXd coarse = (4 * d2 - d1) / 3, fine = (4 * d3 - d2) / 3;
+  const Eigen::MatrixXd fit_step = Jacobian(problem, options, JacobianMethod::kCentralDifferences, 0.05);
+  ASSERT_EQ(exact.rows(), coarse.rows());
+  ASSERT_EQ(exact.cols(), 3);
+  for (Eigen::Index j = 0; j < exact.cols(); ++j) {
+    const double error = std::min(ColumnError(exact, coarse, j), ColumnError(exact, fine, j));
+    const double at_fit_step = ColumnError(fit_step, exact, j);
+    std::cout << problem.parameters[j].name << ": sensitivities against the extrapolations "
+              << ColumnError(exact, coarse, j) << ", " << ColumnError(exact, fine, j)
+              << "; central differences at the fit's step 0.05 " << at_fit_step << "\n";
+    EXPECT_LT(error, 1e-4) << problem.parameters[j].name;
+    // the fit's step leaves a truncation error the sensitivities do not have
+    EXPECT_GT(at_fit_step, 5 * error) << problem.parameters[j].name;
+  }
+}
+
+}  // namespace
+}  // namespace tdb::calibration
