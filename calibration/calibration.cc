@@ -294,6 +294,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
 
   // the estimate: its simulations and Jacobian (cached from the last accepted step)
   const std::vector<double> u_final(u.begin(), u.begin() + p);
+  cost_function.BeginEstimate();  // calibrate.jacobian: sensitivities_at_estimate
   const CachedPoint* final_point = cost_function.Point(u_final, true);
   if (!final_point) {
     record_counts();

@@ -206,6 +206,7 @@ DropsCostFunction::DropsCostFunction(const CalibrationProblem& problem, const Se
     : problem_(problem), setup_(setup), options_(options), evaluator_(evaluator) {
   set_num_residuals(static_cast<int>(setup.residuals));
   mutable_parameter_block_sizes()->push_back(static_cast<int>(setup.parameters + setup.offsets));
+  sensitivities_ = options.jacobian == JacobianMethod::kSensitivities;
   if (options.loss == RobustLoss::kHuber) loss_ = std::make_unique<ceres::HuberLoss>(options.loss_scale);
   if (options.loss == RobustLoss::kCauchy) loss_ = std::make_unique<ceres::CauchyLoss>(options.loss_scale);
 }
@@ -227,6 +228,13 @@ double DropsCostFunction::GaussNewtonStepInStandardErrors() const {
   const double decrement = 0.5 * (last_jacobian_ * step).squaredNorm();
   const double s2 = last_residuals_.squaredNorm() / static_cast<double>(n - m);
   return s2 > 0 ? std::sqrt(2 * decrement / s2) : 0.0;
+}
+
+void DropsCostFunction::BeginEstimate() {
+  if (options_.jacobian != JacobianMethod::kSensitivitiesAtEstimate) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  sensitivities_ = true;
+  for (CachedPoint& point : cache_) point.jacobian.resize(0, 0);
 }
 
 const CachedPoint* DropsCostFunction::Point(const std::vector<double>& u, bool with_jacobian) const {
@@ -302,7 +310,7 @@ bool DropsCostFunction::Complete(CachedPoint* point, bool with_jacobian) const {
   // the drops whose rows come from forward sensitivities (the others, and any whose sensitivities fail, from
   // differences)
   std::vector<bool> by_sensitivity(n_drops, false);
-  if (with_jacobian && options_.jacobian == JacobianMethod::kSensitivities)
+  if (with_jacobian && sensitivities_)
     for (std::size_t d = 0; d < n_drops; ++d) by_sensitivity[d] = evaluator_.SensitivitiesApply(d);
   // the differences per coordinate: +h and -h, or one side at a bound
   std::vector<double> plus_step(p, 0.0), minus_step(p, 0.0);

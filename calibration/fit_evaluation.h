@@ -113,6 +113,11 @@ class DropsCostFunction final : public ceres::CostFunction {
   // decrement = 1/2 |J dx|^2 and s^2 = |r|^2 / (N - P). NaN before any Jacobian or without residual dof.
   double GaussNewtonStepInStandardErrors() const;
 
+  // The fit's iterations are over, what follows is the estimate's (its Jacobian, the covariance): with
+  // JacobianMethod::kSensitivitiesAtEstimate the Jacobians from here on are the sensitivities' (the cached
+  // ones by differences are dropped; the centres are kept). No effect with the other methods.
+  void BeginEstimate();
+
   // The evaluated point at model coordinates u (simulating it when not cached); nullptr when a centre
   // simulation (or, with the Jacobian, both sides of a difference) failed.
   const CachedPoint* Point(const std::vector<double>& u, bool with_jacobian) const;
@@ -128,6 +133,7 @@ class DropsCostFunction final : public ceres::CostFunction {
   const CalibrationOptions& options_;
   const Evaluator& evaluator_;
   std::unique_ptr<ceres::LossFunction> loss_;
+  mutable bool sensitivities_ = false;  // the Jacobians by forward sensitivities (else by differences)
   mutable std::mutex mutex_;
   mutable std::list<CachedPoint> cache_;
   mutable Eigen::VectorXd last_residuals_;  // as Ceres sees them (offsets and loss applied), of the latest

@@ -32,12 +32,15 @@ const char* JacobianMethodName(JacobianMethod method) {
       return "sensitivities";
     case JacobianMethod::kCentralDifferences:
       return "central_differences";
+    case JacobianMethod::kSensitivitiesAtEstimate:
+      return "sensitivities_at_estimate";
   }
   return "unknown";
 }
 
 std::optional<JacobianMethod> JacobianMethodFromName(const std::string& name) {
-  for (JacobianMethod method : {JacobianMethod::kSensitivities, JacobianMethod::kCentralDifferences})
+  for (JacobianMethod method : {JacobianMethod::kSensitivities, JacobianMethod::kCentralDifferences,
+                                JacobianMethod::kSensitivitiesAtEstimate})
     if (name == JacobianMethodName(method)) return method;
   return std::nullopt;
 }

@@ -101,8 +101,13 @@ enum class JacobianMethod {
   // of the state alone (StateChannelNames) take central differences
   kSensitivities,
   kCentralDifferences,  // 2 p extra simulations per drop at difference_step
+  // central differences for the iterations (a secant over +-difference_step guides a far start better through
+  // the strongly curved cost: on studies/paper_calibration.yaml 13 s against 64 s with the exact derivatives),
+  // the sensitivities' exact Jacobian at the estimate, for the covariance (where the secant is off by tens of %)
+  kSensitivitiesAtEstimate,
 };
-const char* JacobianMethodName(JacobianMethod method);  // "sensitivities", "central_differences"
+// "sensitivities", "central_differences", "sensitivities_at_estimate"
+const char* JacobianMethodName(JacobianMethod method);
 std::optional<JacobianMethod> JacobianMethodFromName(const std::string& name);
 
 struct CalibrationOptions {

@@ -308,7 +308,7 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
                  Range{0.0, false, 1e-2, false, "in [0, 1e-2] (0: the study's simulation.relative_tolerance)"});
   if (const YamlNode* n = section.Find("threads")) options.threads = static_cast<int>(Integer(*n, 0));
   if (const YamlNode* n = section.Find("jacobian"))
-    options.jacobian = *cal::JacobianMethodFromName(OneOf(*n, {"sensitivities", "central_differences"}));
+    options.jacobian = *cal::JacobianMethodFromName(OneOf(*n, {"central_differences", "sensitivities", "sensitivities_at_estimate"}));
   ParseProfileKeys(section, &options);
 
   // the recordings, and how far each drop is simulated: its explicit duration, else the recording's length (its

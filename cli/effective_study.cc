@@ -337,6 +337,7 @@ calibrate:
   loss: {kind: none}                         # none | huber | cauchy (with scale: in sigmas) against outliers
   max_iterations: 30                         # Levenberg-Marquardt iterations
   relative_tolerance: 1e-6                   # integrator tolerance of every fitted simulation (smooth differences)
+  jacobian: central_differences              # | sensitivities | sensitivities_at_estimate (the covariance's exact)
 )";
 
 std::string CalibrateSectionYaml(const CalibrateDefinition* definition) {
@@ -380,6 +381,7 @@ std::string CalibrateSectionYaml(const CalibrateDefinition* definition) {
   out += fmt::format("  max_iterations: {}\n", o.max_iterations);
   out += "  relative_tolerance: " + Num(o.relative_tolerance) + "\n";
   out += fmt::format("  threads: {}\n", o.threads);
+  out += fmt::format("  jacobian: {}\n", cal::JacobianMethodName(o.jacobian));
   return out;
 }
 

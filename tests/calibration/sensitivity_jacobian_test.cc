@@ -91,5 +91,37 @@ TEST(SensitivityJacobian, AgreesWithExtrapolatedCentralDifferences) {
   }
 }
 
+// sensitivities_at_estimate: the iterations' Jacobians by differences, the estimate's by the sensitivities
+TEST(SensitivityJacobian, AtEstimateSwitchesAfterTheIterations) {
+  const CalibrationProblem problem = ShortBounce();
+  CalibrationOptions options;
+  options.threads = 2;
+  const Eigen::MatrixXd differences = Jacobian(problem, options, JacobianMethod::kCentralDifferences);
+  const Eigen::MatrixXd sensitivities = Jacobian(problem, options, JacobianMethod::kSensitivities);
+  options.jacobian = JacobianMethod::kSensitivitiesAtEstimate;
+  internal::Setup setup;
+  std::string why;
+  ASSERT_TRUE(internal::BuildSetup(problem, options, &setup, &why)) << why;
+  Evaluator evaluator(problem, setup, options.threads);
+  DropsCostFunction cost(problem, setup, options, evaluator);
+  std::vector<double> u;
+  for (const FittedParameter& p : problem.parameters) u.push_back(internal::ToFitted(p, p.initial));
+  const internal::CachedPoint* iterating = cost.Point(u, true);
+  ASSERT_NE(iterating, nullptr);
+  const Eigen::MatrixXd during = iterating->jacobian;
+  const long before = evaluator.simulations();
+  cost.BeginEstimate();
+  const internal::CachedPoint* estimate = cost.Point(u, true);
+  ASSERT_NE(estimate, nullptr);
+  // one sensitivity integration per drop, the centre kept
+  EXPECT_EQ(evaluator.simulations() - before, static_cast<long>(problem.drops.size()));
+  for (Eigen::Index j = 0; j < during.cols(); ++j) {
+    EXPECT_LT(ColumnError(during, differences, j), 1e-12) << problem.parameters[j].name;
+    EXPECT_LT(ColumnError(estimate->jacobian, sensitivities, j), 1e-12) << problem.parameters[j].name;
+  }
+  // and the two differ by the differences' truncation (the stiffness column: 4 % at this step)
+  EXPECT_GT(ColumnError(during, estimate->jacobian, 1), 1e-2);
+}
+
 }  // namespace
 }  // namespace tdb::calibration
