@@ -30,6 +30,15 @@ struct SimulationOutcome {
   std::string failure;  // drop, parameter values and reason when !ok
 };
 
+// The residual rows of one drop differentiated by the model coordinates through the simulator's forward
+// sensitivities (Evaluator::RunSensitivities).
+struct SensitivityOutcome {
+  bool ok = false;
+  Eigen::MatrixXd jacobian;   // d r / d u of the drop's rows (count x p), raw (without offsets)
+  std::vector<double> times;  // [s] the sensitivity integration's output grid (the centre's must be the same)
+  std::string failure;        // drop, parameter values and reason when !ok
+};
+
 // Builds the model of a drop at given model coordinates, simulates it and computes its residuals; counts the
 // simulations and failures. Re-entrant: Run may be called from several threads.
 class Evaluator {
@@ -46,6 +55,18 @@ class Evaluator {
   // drop's time offset `time_offset` [s] (the series at t + time_offset, event times - time_offset, feature
   // windows shifted); empty with `why` set when a channel is not simulated or the run ended too early.
   std::vector<double> Residuals(std::size_t d, const TimeSeries& series, double time_offset, std::string* why) const;
+  // Whether drop d's rows can be differentiated by forward sensitivities: time-series terms only (no features),
+  // each on a channel that is a function of the state alone (core/channel_sensitivities.h), and no fitted time
+  // offset.
+  bool SensitivitiesApply(std::size_t d) const;
+  // The Jacobian of drop d's rows at u from one integration with the p forward sensitivities (each parameter by
+  // the models at u_j +- kSensitivityStep, for the difference quotients of the right-hand side): d r_i / d u_j =
+  // (d c / d u_j)(t_i) / sigma, the channel's derivatives interpolated at the measured times as Residuals
+  // interpolates the channel. Counts as one simulation. Never throws.
+  SensitivityOutcome RunSensitivities(std::size_t d, const std::vector<double>& u) const;
+  // [fitted coordinate] the half step of those models: far below any effect of the parameter on the drop, far
+  // above the round-off of a right-hand side (relative 1e-6 of a log-scaled value)
+  static constexpr double kSensitivityStep = 1e-6;
 
   int threads() const { return threads_; }
   long simulations() const { return simulations_; }
@@ -75,7 +96,9 @@ struct CachedPoint {
 
 // The whole fit as one Ceres residual block over one parameter block (model coordinates, then offsets). Each
 // evaluation simulates every drop in parallel threads; the Jacobian by central differences of the
-// simulations (one-sided at a bound or when one side fails), the offsets' columns analytically. The robust
+// simulations (one-sided at a bound or when one side fails) or, with JacobianMethod::kSensitivities, by the
+// forward sensitivities of each drop that allows them (a drop whose sensitivities fail falls back to the
+// differences), the offsets' columns analytically. The robust
 // loss is applied inside, per residual, as r~ = sign(r) sqrt(rho(r^2)) so that 1/2 |r~|^2 = 1/2 sum rho(r_i^2)
 // (a Ceres loss on the single block would act on the whole sum). A few evaluated points are cached by their
 // model coordinates, so Ceres' repeated evaluations (Jacobian after an accepted candidate, the covariance)
@@ -93,6 +116,11 @@ class DropsCostFunction final : public ceres::CostFunction {
   // decrement = 1/2 |J dx|^2 and s^2 = |r|^2 / (N - P). NaN before any Jacobian or without residual dof.
   double GaussNewtonStepInStandardErrors() const;
 
+  // The fit's iterations are over, what follows is the estimate's (its Jacobian, the covariance): with
+  // JacobianMethod::kSensitivitiesAtEstimate the Jacobians from here on are the sensitivities' (the cached
+  // ones by differences are dropped; the centres are kept). No effect with the other methods.
+  void BeginEstimate();
+
   // The evaluated point at model coordinates u (simulating it when not cached); nullptr when a centre
   // simulation (or, with the Jacobian, both sides of a difference) failed.
   const CachedPoint* Point(const std::vector<double>& u, bool with_jacobian) const;
@@ -108,6 +136,7 @@ class DropsCostFunction final : public ceres::CostFunction {
   const CalibrationOptions& options_;
   const Evaluator& evaluator_;
   std::unique_ptr<ceres::LossFunction> loss_;
+  mutable bool sensitivities_ = false;  // the Jacobians by forward sensitivities (else by differences)
   mutable std::mutex mutex_;
   mutable std::list<CachedPoint> cache_;
   mutable Eigen::VectorXd last_residuals_;  // as Ceres sees them (offsets and loss applied), of the latest

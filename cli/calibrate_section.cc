@@ -188,7 +188,8 @@ void ParseValidationKeys(const YamlNode& section, cal::ValidationOptions* valida
 const std::vector<std::string>& CalibrateSectionKeys() {
   static const std::vector<std::string> keys = {"drops",    "parameters",     "time_series",        "features",
                                                 "loss",     "max_iterations", "relative_tolerance", "threads",
-                                                "profile",  "posterior",      "validation"};
+                                                "profile",  "posterior",      "validation",
+                                                "jacobian"};
   return keys;
 }
 
@@ -423,6 +424,8 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
         Quantity(*n, Dimension::kDimensionless,
                  Range{0.0, false, 1e-2, false, "in [0, 1e-2] (0: the study's simulation.relative_tolerance)"});
   if (const YamlNode* n = section.Find("threads")) options.threads = static_cast<int>(Integer(*n, 0));
+  if (const YamlNode* n = section.Find("jacobian"))
+    options.jacobian = *cal::JacobianMethodFromName(OneOf(*n, {"central_differences", "sensitivities", "sensitivities_at_estimate"}));
   ParseProfileKeys(section, &options);
   ParsePosteriorKeys(section, &options);
   ParseValidationKeys(section, &definition->validation);

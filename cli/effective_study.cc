@@ -354,6 +354,9 @@ calibrate:
   max_iterations: 30                         # Levenberg-Marquardt iterations
   relative_tolerance: 1e-6                   # integrator tolerance of every fitted simulation (smooth differences)
   validation: {kind: leave_one_drop_out, samples: 32}   # or none: fit on all but one drop, predict the held-out one
+  jacobian: central_differences              # | sensitivities | sensitivities_at_estimate (the covariance's exact)
+  profile: {points_per_side: 6}              # profile likelihood of each parameter (false: none)
+  # posterior: {steps: 400}                  # optional Bayesian posterior by MCMC (walkers x steps simulations)
 )";
 
 std::string CalibrateSectionYaml(const CalibrateDefinition* definition) {
@@ -409,6 +412,7 @@ std::string CalibrateSectionYaml(const CalibrateDefinition* definition) {
                        o.posterior.walkers, Num(o.posterior.burn_in), o.posterior.seed);
   const cal::ValidationOptions& v = definition->validation;
   out += fmt::format("  validation: {{kind: {}, samples: {}, seed: {}}}\n", cal::ValidationModeName(v.mode), v.samples, v.seed);
+  out += fmt::format("  jacobian: {}\n", cal::JacobianMethodName(o.jacobian));
   return out;
 }
 
