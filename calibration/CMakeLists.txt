@@ -9,6 +9,7 @@ add_library(tdb_calibration STATIC
   fit_evaluation.cc
   fit_setup.cc
   measured_drop.cc
+  multistart.cc
   problem.cc
   profile.cc
   synthetic_data.cc)

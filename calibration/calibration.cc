@@ -19,6 +19,7 @@
 
 #include "calibration/fit_evaluation.h"
 #include "calibration/fit_setup.h"
+#include "calibration/multistart.h"
 #include "calibration/profile.h"
 #include "core/simulation.h"
 
@@ -200,6 +201,58 @@ const char* CalibrationStatusName(CalibrationStatus status) {
   return "unknown";
 }
 
+namespace internal {
+
+FitOutcome FitFromStart(const CalibrationProblem& problem, const CalibrationOptions& options,
+                        const Evaluator& evaluator, DropsCostFunction* cost_function, std::vector<double>* u,
+                        std::chrono::steady_clock::time_point start,
+                        const std::function<void(const IterationRecord&)>& on_iteration) {
+  const std::size_t p = problem.parameters.size();
+  FitOutcome fit;
+  // Ceres: one residual block over all drops, bounds in fitted coordinates
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem ceres_problem(problem_options);
+  ceres_problem.AddResidualBlock(cost_function, nullptr, u->data());
+  for (std::size_t j = 0; j < p; ++j) {
+    const double lo = FittedLower(problem.parameters[j]), hi = FittedUpper(problem.parameters[j]);
+    if (std::isfinite(lo)) ceres_problem.SetParameterLowerBound(u->data(), static_cast<int>(j), lo);
+    if (std::isfinite(hi)) ceres_problem.SetParameterUpperBound(u->data(), static_cast<int>(j), hi);
+  }
+  ceres::Solver::Options solver_options;
+  solver_options.minimizer_type = ceres::TRUST_REGION;
+  solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.function_tolerance = options.function_tolerance;
+  solver_options.parameter_tolerance = options.parameter_tolerance;
+  solver_options.gradient_tolerance = options.gradient_tolerance;
+  solver_options.logging_type = ceres::SILENT;
+  solver_options.minimizer_progress_to_stdout = false;
+  solver_options.num_threads = 1;  // one residual block; the parallelism is inside it
+  // no projected line search on the bounds: each of its trial points needs a Jacobian (2 p simulations per
+  // drop); the trust-region step is still clamped to the bounds
+  solver_options.max_num_line_search_step_size_iterations = 0;
+  HistoryCallback history(&fit.history, evaluator, *cost_function, options.standard_error_tolerance, start,
+                          on_iteration);
+  solver_options.callbacks.push_back(&history);
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options, &ceres_problem, &summary);
+  fit.termination = TerminationName(summary.termination_type);
+  fit.message = summary.message;
+  if (summary.termination_type == ceres::USER_SUCCESS)
+    fit.message = "the Gauss-Newton step to the linearized minimum is " + Num(history.stopped_at(), 2) +
+                  " standard errors (< standard_error_tolerance " + Num(options.standard_error_tolerance, 3) + ")";
+  fit.initial_cost = summary.initial_cost;
+  fit.final_cost = summary.final_cost;
+  fit.failed = summary.termination_type == ceres::FAILURE || summary.termination_type == ceres::USER_FAILURE;
+  fit.converged =
+      summary.termination_type == ceres::CONVERGENCE || summary.termination_type == ceres::USER_SUCCESS;
+  return fit;
+}
+
+}  // namespace internal
+
 CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrationOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   CalibrationResult result;
@@ -221,10 +274,15 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
       options.threads > 0 ? options.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   Evaluator evaluator(problem, setup, threads);
   DropsCostFunction cost_function(problem, setup, options, evaluator);
+  // the multi-start's fits, each with its own evaluator and cache (kept to the end: the estimate's cache holds
+  // its Jacobian)
+  std::unique_ptr<internal::StartRuns> runs;
+  if (options.starts > 1) runs = std::make_unique<internal::StartRuns>(problem, setup, options, threads);
   auto record_counts = [&]() {
-    result.simulations = evaluator.simulations();
-    result.failed_simulations = evaluator.failures();
-    result.last_failure = evaluator.last_failure();
+    result.simulations = evaluator.simulations() + (runs ? runs->simulations() : 0);
+    result.failed_simulations = evaluator.failures() + (runs ? runs->failures() : 0);
+    const std::string last = runs ? runs->last_failure() : std::string();
+    result.last_failure = last.empty() ? evaluator.last_failure() : last;
   };
 
   // the initial point: every drop must simulate, and its channels must exist
@@ -242,63 +300,54 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
   const std::vector<std::shared_ptr<const SimulationResult>> initial_results = initial_point->results;
   const Eigen::VectorXd initial_residuals = initial_point->residuals;
 
-  // Ceres: one residual block over all drops, bounds in fitted coordinates
+  // the fit: once from the given start, or from every start of the multi-start (multistart.h), the estimate
+  // then the lowest end point
+  DropsCostFunction* fit_cost = &cost_function;
+  internal::FitOutcome fit;
+  if (runs) {
+    runs->Run(u, &result.multistart);
+    const int best = runs->Best();
+    if (best < 0) {
+      record_counts();
+      return finish(CalibrationStatus::kSolverFailure,
+                    "every one of the " + std::to_string(options.starts) +
+                        " starts failed; from the given start: " + result.multistart.outcomes.front().message);
+    }
+    fit = runs->outcome(best);
+    u = runs->u(best);
+    fit_cost = runs->cost_function(best);
+    fit.initial_cost = runs->outcome(0).initial_cost;  // "initial" is the given start throughout the result
+  } else {
+    fit = internal::FitFromStart(problem, options, evaluator, &cost_function, &u, start, options.on_iteration);
+  }
+  result.history = std::move(fit.history);
+  result.ceres_termination = fit.termination;
+  result.ceres_message = fit.message;
+  result.initial_cost = fit.initial_cost;
+  result.final_cost = fit.final_cost;
+  result.residual_count = N;
+  result.fitted_count = P;
+  if (fit.failed) {
+    record_counts();
+    return finish(CalibrationStatus::kSolverFailure,
+                  "Ceres: " + fit.message +
+                      (result.last_failure.empty() ? "" : "; last failed simulation: " + result.last_failure));
+  }
+  result.status = fit.converged ? CalibrationStatus::kConverged : CalibrationStatus::kNoConvergence;
+  if (result.status == CalibrationStatus::kNoConvergence) result.message = "Ceres: " + fit.message;
+  // the problem the covariance is computed on: the fit's cost function (its cache holds the end point)
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem ceres_problem(problem_options);
-  ceres_problem.AddResidualBlock(&cost_function, nullptr, u.data());
-  for (std::size_t j = 0; j < p; ++j) {
-    const double lo = FittedLower(problem.parameters[j]), hi = FittedUpper(problem.parameters[j]);
-    if (std::isfinite(lo)) ceres_problem.SetParameterLowerBound(u.data(), static_cast<int>(j), lo);
-    if (std::isfinite(hi)) ceres_problem.SetParameterUpperBound(u.data(), static_cast<int>(j), hi);
-  }
-  ceres::Solver::Options solver_options;
-  solver_options.minimizer_type = ceres::TRUST_REGION;
-  solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  solver_options.linear_solver_type = ceres::DENSE_QR;
-  solver_options.max_num_iterations = options.max_iterations;
-  solver_options.function_tolerance = options.function_tolerance;
-  solver_options.parameter_tolerance = options.parameter_tolerance;
-  solver_options.gradient_tolerance = options.gradient_tolerance;
-  solver_options.logging_type = ceres::SILENT;
-  solver_options.minimizer_progress_to_stdout = false;
-  solver_options.num_threads = 1;  // one residual block; the parallelism is inside it
-  // no projected line search on the bounds: each of its trial points needs a Jacobian (2 p simulations per
-  // drop); the trust-region step is still clamped to the bounds
-  solver_options.max_num_line_search_step_size_iterations = 0;
-  HistoryCallback history(&result.history, evaluator, cost_function, options.standard_error_tolerance, start,
-                          options.on_iteration);
-  solver_options.callbacks.push_back(&history);
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver_options, &ceres_problem, &summary);
-  result.ceres_termination = TerminationName(summary.termination_type);
-  result.ceres_message = summary.message;
-  if (summary.termination_type == ceres::USER_SUCCESS)
-    result.ceres_message = "the Gauss-Newton step to the linearized minimum is " + Num(history.stopped_at(), 2) +
-                           " standard errors (< standard_error_tolerance " +
-                           Num(options.standard_error_tolerance, 3) + ")";
-  result.initial_cost = summary.initial_cost;
-  result.final_cost = summary.final_cost;
-  result.residual_count = N;
-  result.fitted_count = P;
-  if (summary.termination_type == ceres::FAILURE || summary.termination_type == ceres::USER_FAILURE) {
-    record_counts();
-    return finish(CalibrationStatus::kSolverFailure,
-                  "Ceres: " + summary.message +
-                      (result.last_failure.empty() ? "" : "; last failed simulation: " + result.last_failure));
-  }
-  result.status = summary.termination_type == ceres::CONVERGENCE || summary.termination_type == ceres::USER_SUCCESS
-                      ? CalibrationStatus::kConverged
-                      : CalibrationStatus::kNoConvergence;
-  if (result.status == CalibrationStatus::kNoConvergence) result.message = "Ceres: " + summary.message;
+  ceres_problem.AddResidualBlock(fit_cost, nullptr, u.data());
 
   // the estimate: its simulations and Jacobian (cached from the last accepted step)
   const std::vector<double> u_final(u.begin(), u.begin() + p);
-  const CachedPoint* final_point = cost_function.Point(u_final, true);
+  const CachedPoint* final_point = fit_cost->Point(u_final, true);
   if (!final_point) {
     record_counts();
     return finish(CalibrationStatus::kSolverFailure,
-                  "the Jacobian at the estimate could not be evaluated: " + evaluator.last_failure());
+                  "the Jacobian at the estimate could not be evaluated: " + result.last_failure);
   }
   const std::vector<std::shared_ptr<const SimulationResult>> final_results = final_point->results;
   Eigen::VectorXd final_residuals = final_point->residuals;  // raw, offsets added below
@@ -312,7 +361,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major(N, P);
     const double* parameter_blocks[] = {u.data()};
     double* jacobian_blocks[] = {row_major.data()};
-    if (!cost_function.Evaluate(parameter_blocks, residual_buffer.data(), jacobian_blocks)) {
+    if (!fit_cost->Evaluate(parameter_blocks, residual_buffer.data(), jacobian_blocks)) {
       record_counts();
       return finish(CalibrationStatus::kSolverFailure, "the Jacobian at the estimate could not be evaluated");
     }
@@ -324,7 +373,7 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
 
   // residual variance s^2 = 2 cost / (N - P)
   const bool has_dof = N > P;
-  const double s2 = has_dof ? 2 * summary.final_cost / static_cast<double>(N - P) : kNaN;
+  const double s2 = has_dof ? 2 * fit.final_cost / static_cast<double>(N - P) : kNaN;
   result.residual_variance = s2;
   if (!has_dof)
     result.warnings.push_back("no residual degrees of freedom (" + std::to_string(N) + " residuals for " +
@@ -482,9 +531,11 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
                               " iterations (no_convergence), the estimates are not a verified minimum (raise "
                               "calibrate.max_iterations)");
   }
+  // the multi-start's minima: one, or several the data do not decide between (a warning)
+  if (runs) internal::ClusterStarts(problem, p, jacobian, s2, &result.multistart, &result);
   // profile likelihood: the intervals where the cost is not quadratic, and the parameters the data do not bound
   if (options.profile_points > 0)
-    internal::ProfileParameters(problem, setup, options, evaluator, u, summary.final_cost, s2, &result);
+    internal::ProfileParameters(problem, setup, options, evaluator, u, fit.final_cost, s2, &result);
 
   // residual RMS per term, feature comparisons and traces
   for (const SeriesTerm& term : setup.series) {
@@ -567,11 +618,11 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
     result.notes.push_back("standard errors are scaled by s^2 = 2 cost / (N - p) = " + Num(s2, 3) +
                            " (1 when the residuals scatter as the stated sigmas); they assume independent "
                            "Gaussian residuals and a locally linear model");
-  if (evaluator.failures() > 0)
-    result.warnings.push_back(std::to_string(evaluator.failures()) +
-                              " simulations failed during the fit (Ceres shortened those steps); the last: " +
-                              evaluator.last_failure());
   record_counts();
+  if (result.failed_simulations > 0)
+    result.warnings.push_back(std::to_string(result.failed_simulations) +
+                              " simulations failed during the fit (Ceres shortened those steps); the last: " +
+                              result.last_failure);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
@@ -594,7 +645,7 @@ std::string CalibrationResult::BriefReport() const {
   const int iterations = history.empty() ? 0 : history.back().iteration;
   out << "  " << iterations << " iterations, " << simulations << " simulations (" << failed_simulations
       << " failed), " << Num(wall_time_s, 3) << " s wall\n";
-  if (!ok()) return out.str();
+  if (!ok()) return out.str() + (multistart.computed ? multistart.BriefReport() : std::string());
   out << "  cost " << Num(initial_cost, 4) << " -> " << Num(final_cost, 4) << " over " << residual_count
       << " residuals, " << fitted_count << " fitted; s^2 = " << Num(residual_variance, 3) << "\n";
   out << "estimates (+- 1 standard error; log-scaled: × / ÷ the 95 % factor):\n";
@@ -624,6 +675,7 @@ std::string CalibrationResult::BriefReport() const {
     }
   if (!pairs.empty()) out << "correlation: " << pairs << "\n";
   out << profile.BriefReport();
+  if (multistart.computed) out << multistart.BriefReport();
   out << "identifiable: " << (identifiable ? "yes" : "NO") << "\n";
   for (const auto& warning : warnings) out << "warning: " << warning << "\n";
   for (const auto& note : notes) out << "note: " << note << "\n";

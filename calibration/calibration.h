@@ -22,6 +22,7 @@
 #include <Eigen/Core>
 
 #include "calibration/features.h"
+#include "calibration/multistart.h"
 #include "calibration/problem.h"
 #include "calibration/profile.h"
 #include "core/parameters.h"
@@ -136,6 +137,7 @@ struct CalibrationResult {
   std::vector<Trace> traces;
   std::vector<IterationRecord> history;
   ProfileLikelihood profile;  // computed when CalibrationOptions::profile_points > 0 and the fit gave estimates
+  MultiStartResult multistart;  // computed when CalibrationOptions::starts > 1 (multistart.h)
   ModelParameters fitted_model;  // the base model with the estimates applied (no drop scenario)
   long simulations = 0;          // [-] drops simulated, including the differences
   long failed_simulations = 0;   // [-] of those, failed (or whose model setters threw)

@@ -56,6 +56,8 @@ bool CalibrationOptions::IsValid(std::string* why) const {
     out << "profile_points " << profile_points << " must be in [0, 50] (0 = no profiles)";
   else if (profile_max_iterations < 1)
     out << "profile_max_iterations " << profile_max_iterations << " must be >= 1";
+  else if (starts < 1 || starts > 64)
+    out << "starts " << starts << " must be in [1, 64] (1 = the given start only)";
   if (out.tellp() == 0) return true;
   if (why) *why = out.str();
   return false;

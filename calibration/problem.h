@@ -4,6 +4,7 @@
 #define TDB_CALIBRATION_PROBLEM_H_
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -17,6 +18,7 @@
 namespace tdb::calibration {
 
 struct IterationRecord;  // calibration/calibration.h
+struct StartOutcome;     // calibration/multistart.h
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // A residual term with `drop = kEveryDrop` applies to every drop that recorded its channel(s).
@@ -137,6 +139,16 @@ struct CalibrationOptions {
   // so 6 points cost about as much as the fit once per parameter and side; the library's default is off.
   int profile_points = 0;
   int profile_max_iterations = 10;  // [-] >= 1; Ceres iterations per profile point (warm-started)
+  // ---- multi-start (calibration/multistart.h) ----
+  // [-] 1..64; fits from this many starts: the given initial values, and starts - 1 points of a seeded Latin
+  // hypercube (maximin of a few) inside the bounds in fitted coordinates; run at once, sharing `threads`. Their
+  // end points are clustered, and minima the data cannot tell from the best (delta chi^2 < 3.84) are reported.
+  // 1 = the given start only (the library's default; a study's is calibrate.multistart).
+  int starts = 1;
+  std::uint32_t multistart_seed = 1;  // seed of the design's std::mt19937
+  // called as each start's fit ends (from the fits' threads, one call at a time); empty: none. With starts > 1,
+  // on_iteration follows the fit from the given start only.
+  std::function<void(const StartOutcome&)> on_start;
   bool IsValid(std::string* why) const;
 };
 
