@@ -65,6 +65,59 @@ nlohmann::ordered_json ProfileJson(const cal::ProfileLikelihood& profile) {
   return out;
 }
 
+// summary.json "calibrate"."multistart": the starts (from, end point, cost, delta chi^2, distance, minimum,
+// status), the distinct minima and whether the data decide between them (calibration/multistart.h).
+nlohmann::ordered_json MultiStartJson(const cal::MultiStartResult& ms) {
+  nlohmann::ordered_json out;
+  out["computed"] = ms.computed;
+  if (!ms.computed) return out;
+  auto values = [](const std::vector<double>& v) {
+    nlohmann::ordered_json a = nlohmann::ordered_json::array();
+    for (double x : v) a.push_back(JsonNumber(x));
+    return a;
+  };
+  out["starts"] = ms.starts;
+  out["seed"] = ms.seed;
+  out["fits_at_once"] = ms.fits_at_once;
+  out["threads_per_fit"] = ms.threads_per_fit;
+  out["keys"] = ms.names;
+  out["units"] = ms.units;
+  out["threshold_delta_chi2"] = JsonNumber(ms.threshold);
+  out["variance_scale"] = JsonNumber(ms.variance_scale);
+  out["same_minimum_standard_errors"] = JsonNumber(cal::kSameMinimum);
+  out["best_start"] = ms.best_start;
+  out["decided"] = ms.decided;
+  out["verdict"] = ms.verdict;
+  out["failed"] = ms.failed;
+  out["not_converged"] = ms.not_converged;
+  out["wall_time_s"] = JsonNumber(ms.wall_time_s);
+  out["simulations"] = ms.simulations;
+  out["end_points"] = nlohmann::ordered_json::array();
+  for (const cal::StartOutcome& o : ms.outcomes)
+    out["end_points"].push_back({{"start", o.index},
+                                 {"status", o.status},
+                                 {"message", o.message},
+                                 {"initial", values(o.initial)},
+                                 {"end", values(o.values)},
+                                 {"cost", JsonNumber(o.cost)},
+                                 {"delta_chi2", JsonNumber(o.delta_chi2)},
+                                 {"distance_standard_errors", JsonNumber(o.distance)},
+                                 {"cluster", o.cluster},
+                                 {"iterations", o.iterations},
+                                 {"simulations", o.simulations},
+                                 {"wall_time_s", JsonNumber(o.wall_time_s)}});
+  out["minima"] = nlohmann::ordered_json::array();
+  for (const cal::DistinctMinimum& m : ms.minima)
+    out["minima"].push_back({{"values", values(m.values)},
+                             {"cost", JsonNumber(m.cost)},
+                             {"delta_chi2", JsonNumber(m.delta_chi2)},
+                             {"distance_standard_errors", JsonNumber(m.distance)},
+                             {"start", m.start},
+                             {"starts", m.starts},
+                             {"undecided", m.undecided}});
+  return out;
+}
+
 std::string SummaryJson(const Study& study, const cal::CalibrationResult& result,
                         const std::vector<study::Verdict>& verdicts) {
   nlohmann::ordered_json summary;
@@ -144,12 +197,20 @@ std::string SummaryJson(const Study& study, const cal::CalibrationResult& result
                             {"wall_time_s", JsonNumber(h.wall_time_s)},
                             {"simulations", h.simulations}});
   c["profile"] = ProfileJson(result.profile);
+  c["multistart"] = MultiStartJson(result.multistart);
   c["simulations"] = result.simulations;
   c["failed_simulations"] = result.failed_simulations;
   c["last_failure"] = result.last_failure;
   c["wall_time_s"] = result.wall_time_s;
   summary["calibrate"] = c;
   return summary.dump(2) + "\n";
+}
+
+// "tdb: start 2 (of 4) converged  cost 458.7  6 iterations  9.1 s": as each start's fit ends
+std::string StartLine(const cal::StartOutcome& o) {
+  return o.ok() ? fmt::format("tdb: start {} (of {}) {}  cost {:.7g}  {} iterations  {:.1f} s", o.index, o.starts,
+                              o.status, o.cost, o.iterations, o.wall_time_s)
+                : fmt::format("tdb: start {} (of {}) {}: {}", o.index, o.starts, o.status, o.message);
 }
 
 std::string TracesCsv(const cal::CalibrationResult& result) {
@@ -177,6 +238,7 @@ CalibrateRun RunCalibrate(const Study& study, const std::filesystem::path& folde
           progress.Add({r.iteration, r.cost, r.step_norm, r.step_successful, r.simulations}, elapsed());
       if (!line.empty()) say(line);
     };
+  if (say && options.starts > 1) options.on_start = [&](const cal::StartOutcome& o) { say(StartLine(o)); };
   CalibrateRun run{cal::Calibrate(problem, options), {}};
   if (say)
     if (const std::string line = progress.Finish(elapsed()); !line.empty()) say(line);

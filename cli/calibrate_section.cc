@@ -127,12 +127,33 @@ void ParseProfileKeys(const YamlNode& section, cal::CalibrationOptions* options)
     options->profile_max_iterations = static_cast<int>(Integer(*n, 1, 1000));
 }
 
+// calibrate.multistart: false (the given start only), true (the defaults) or {starts, seed}. On by default in a
+// study: a single fit reports the minimum nearest its start (calibration/multistart.h). 4 starts: measured on
+// studies/paper_calibration.yaml (README, "Multi-start").
+constexpr int kDefaultStarts = 4;
+void ParseMultiStartKeys(const YamlNode& section, cal::CalibrationOptions* options) {
+  options->starts = kDefaultStarts;
+  const YamlNode* multistart = section.Find("multistart");
+  if (!multistart) return;
+  if (!multistart->IsMap()) {
+    const std::optional<bool> on = multistart->IsScalar() ? ParseBool(multistart->text) : std::nullopt;
+    if (!on)
+      multistart->Fail(fmt::format("expected true, false or {{starts: N, seed: S}}, got {}", Describe(*multistart)));
+    if (!*on) options->starts = 1;
+    return;
+  }
+  CheckKeys(*multistart, {"starts", "seed"}, {});
+  if (const YamlNode* n = multistart->Find("starts")) options->starts = static_cast<int>(Integer(*n, 1, 64));
+  if (const YamlNode* n = multistart->Find("seed"))
+    options->multistart_seed = static_cast<std::uint32_t>(Integer(*n, 0, 4294967295L));
+}
+
 }  // namespace
 
 const std::vector<std::string>& CalibrateSectionKeys() {
   static const std::vector<std::string> keys = {"drops",    "parameters",     "time_series",        "features",
                                                 "loss",     "max_iterations", "relative_tolerance", "threads",
-                                                "profile"};
+                                                "profile",  "multistart"};
   return keys;
 }
 
@@ -308,6 +329,7 @@ std::shared_ptr<const CalibrateDefinition> ParseCalibrateSection(const YamlNode&
                  Range{0.0, false, 1e-2, false, "in [0, 1e-2] (0: the study's simulation.relative_tolerance)"});
   if (const YamlNode* n = section.Find("threads")) options.threads = static_cast<int>(Integer(*n, 0));
   ParseProfileKeys(section, &options);
+  ParseMultiStartKeys(section, &options);
 
   // the recordings, and how far each drop is simulated: its explicit duration, else the recording's length (its
   // last time sample), never a window of one of its series (which would cut the others of that drop)

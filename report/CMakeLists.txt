@@ -3,6 +3,7 @@
 # reads the run's files with the command line's readers, and draws with gnuplot.
 add_library(tdb_report STATIC
   calibrate.cc
+  calibrate_multistart.cc
   compare.cc
   gnuplot.cc
   html.cc

@@ -21,6 +21,7 @@
 #include "calibration/features.h"
 #include "calibration/profile.h"
 #include "cli/csv.h"
+#include "report/calibrate_multistart.h"
 #include "report/gnuplot.h"
 #include "report/kinds.h"
 #include "study/calibration_verdicts.h"
@@ -678,7 +679,7 @@ KindReport CalibrateReport(const fs::path& folder, const Study& study, const Jso
     body += "<p>The calibrated model: <code>calibrated.yaml</code> in this folder, a simulate study with the fitted "
             "values (<code>tdb run calibrated.yaml</code>).</p>\n";
 
-  std::vector<std::string> profile_svgs;
+  std::vector<std::string> profile_svgs, multistart_svgs;
   if (have_result) {
     body += "<h2>Estimates</h2>\n<p>Standard errors from the Ceres covariance scaled by s²; the 95 % interval is "
             "±1.96 SE, multiplicative (× / ÷ exp(1.96 SE of ln)) for a log-scaled key. They assume independent Gaussian "
@@ -686,6 +687,8 @@ KindReport CalibrateReport(const fs::path& folder, const Study& study, const Jso
             EstimatesHtml(c, definition) + OffsetsHtml(c);
     body += "<h2>Correlation matrix</h2>\n" + CorrelationHtml(c);
     body += "<h2>Identifiability</h2>\n" + IdentifiabilityHtml(c);
+    const std::string multistart_html = MultiStartHtml(c.value("multistart", Json::object()), &multistart_svgs);
+    if (!multistart_html.empty()) body += "<h2>Multi-start</h2>\n" + multistart_html;
     const std::string profile_html = ProfileHtml(c.value("profile", Json::object()), &profile_svgs);
     if (!profile_html.empty()) body += "<h2>Profile likelihood</h2>\n" + profile_html;
   }
@@ -723,7 +726,8 @@ KindReport CalibrateReport(const fs::path& folder, const Study& study, const Jso
     body += "<h2>Fit statistics</h2>\n" + FitStatisticsHtml(c, definition) + "<div style=\"max-width:660px\">" +
             PlotsHtml(cost_svgs) + "</div>\n";
   }
-  report.plots = static_cast<int>(trace_svgs.size() + residual_svgs.size() + cost_svgs.size() + profile_svgs.size());
+  report.plots = static_cast<int>(trace_svgs.size() + residual_svgs.size() + cost_svgs.size() + profile_svgs.size() +
+                                  multistart_svgs.size());
 
   if (definition) body += "<h2>What the study fits</h2>\n" + ProblemHtml(*definition);
   body += "<h2>Inputs</h2>\n<p>The base model: every key of the effective study, in SI and in engineering units. The fit replaces the fitted keys "
