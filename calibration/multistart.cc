@@ -209,7 +209,8 @@ void StartRuns::Run(const std::vector<double>& u0, MultiStartResult* result) {
       const bool at_start = run.outcome.history.empty();
       o.status = CalibrationStatusName(at_start ? CalibrationStatus::kSimulationFailure
                                                 : CalibrationStatus::kSolverFailure);
-      o.message = at_start ? "at its initial values: " + (failure.empty() ? run.outcome.message : failure)
+      o.message = at_start ? "at its initial values (the last failed simulation: " +
+                                 (failure.empty() ? run.outcome.message : failure) + ")"
                            : "Ceres: " + run.outcome.message +
                                  (failure.empty() ? "" : "; last failed simulation: " + failure);
     } else {

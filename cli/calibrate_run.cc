@@ -208,9 +208,9 @@ std::string SummaryJson(const Study& study, const cal::CalibrationResult& result
 
 // "tdb: start 2 (of 4) converged  cost 458.7  6 iterations  9.1 s": as each start's fit ends
 std::string StartLine(const cal::StartOutcome& o) {
-  return o.ok() ? fmt::format("tdb: start {} (of {}) {}  cost {:.7g}  {} iterations  {:.1f} s", o.index, o.starts,
+  return o.ok() ? fmt::format("tdb: start {} (of {}) {}  cost {:.7g}  {} iterations  {:.1f} s\n", o.index, o.starts,
                               o.status, o.cost, o.iterations, o.wall_time_s)
-                : fmt::format("tdb: start {} (of {}) {}: {}", o.index, o.starts, o.status, o.message);
+                : fmt::format("tdb: start {} (of {}) {}: {}\n", o.index, o.starts, o.status, o.message);
 }
 
 std::string TracesCsv(const cal::CalibrationResult& result) {

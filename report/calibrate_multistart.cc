@@ -105,7 +105,7 @@ std::string MultiStartHtml(const Json& ms, std::vector<std::string>* svgs) {
         "<tr><td class=\"num\">{}</td><td>{}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>"
         "<td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"{}\">{}</td></tr>\n",
         o.value("start", 0), Escape(PointText(o.value("initial", Json()), units)),
-        ended ? Escape(PointText(o.value("end", Json()), units)) : "—", ended ? Number(o.value("cost", Json())) : "—",
+        ended ? Escape(PointText(o.value("end", Json()), units)) : "—", ended ? fmt::format("{:.7g}", NumberOr(o, "cost")) : "—",  // to the digits Δχ² differs in
         ended ? Number(o.value("delta_chi2", Json())) : "—",
         ended ? Number(o.value("distance_standard_errors", Json())) : "—",
         cluster < 0 ? std::string("—") : cluster == 0 ? std::string("0 (best)") : std::to_string(cluster),

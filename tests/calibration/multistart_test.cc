@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -16,6 +17,15 @@ using namespace testing;
 
 // the truth of the synthetic drops: contact.kappa 0.1 s/m, tdb.support.axial_stiffness 1e9 N/m
 constexpr double kKappa = 0.1, kStiffness = 1e9;
+
+// four starts on the two cores of the test machine (two fits at once, one simulation thread each)
+CalibrationOptions FourStarts(std::uint32_t seed) {
+  CalibrationOptions options;
+  options.starts = 4;
+  options.multistart_seed = seed;
+  options.threads = 2;
+  return options;
+}
 
 bool AnyWarningMentions(const CalibrationResult& result, const std::string& text) {
   return std::any_of(result.warnings.begin(), result.warnings.end(),
@@ -58,10 +68,7 @@ TEST(MultiStart, StartsAFactorThreeToFiveOffEndInOneMinimum) {
   kappa.lower = kKappa / 4, kappa.upper = 4 * kKappa;
   stiffness.lower = kStiffness / 4, stiffness.upper = 4 * kStiffness;
   problem.parameters = {kappa, stiffness};
-  CalibrationOptions options;
-  options.starts = 4;
-  options.multistart_seed = 3;
-  options.threads = 2;
+  CalibrationOptions options = FourStarts(3);
   int reported = 0;
   options.on_start = [&reported](const StartOutcome&) { ++reported; };
   const CalibrationResult result = Calibrate(problem, options);
@@ -121,10 +128,7 @@ TEST(MultiStart, TwoMinimaAtTheSameCostAreReportedAsNotDecided) {
   FittedParameter stiffness = SupportAxialStiffness(1.5 * kStiffness);
   stiffness.lower = kStiffness / 3, stiffness.upper = 3 * kStiffness;
   problem.parameters = {root, stiffness};
-  CalibrationOptions options;
-  options.starts = 4;
-  options.multistart_seed = 1;
-  options.threads = 2;
+  const CalibrationOptions options = FourStarts(1);
   const CalibrationResult result = Calibrate(problem, options);
   std::cout << result.BriefReport();
   ASSERT_TRUE(result.ok()) << result.BriefReport();
@@ -152,6 +156,53 @@ TEST(MultiStart, TwoMinimaAtTheSameCostAreReportedAsNotDecided) {
   EXPECT_EQ(result.estimates[0].value, best.values[0]);
   EXPECT_EQ(ms.best_start, best.start);
   EXPECT_NE(result.BriefReport().find("the data do not decide between"), std::string::npos);
+}
+
+// A start whose model cannot be set (the parameter's setter throws above a value) fails at its initial values:
+// it is listed with its status and reason, counted, and the others still find the minimum.
+TEST(MultiStart, AFailedStartIsReportedNotDropped) {
+  CalibrationProblem problem;
+  problem.drops = {SyntheticAxialDrop(0.3e-3, 43)};
+  AddAxialResiduals(&problem);
+  FittedParameter kappa = Kappa(2 * kKappa), stiffness = SupportAxialStiffness(2 * kStiffness);
+  kappa.lower = kKappa / 4, kappa.upper = 4 * kKappa;
+  stiffness.lower = kStiffness / 4, stiffness.upper = 4 * kStiffness;
+  const CalibrationOptions options = FourStarts(5);
+  // the design's start with the largest kappa, and a setter that refuses anything from just below it
+  const auto design = DesignStarts({kappa, stiffness}, options.starts, options.multistart_seed);
+  std::size_t refused = 1;
+  for (std::size_t k = 1; k < design.size(); ++k)
+    if (design[k][0] > design[refused][0]) refused = k;
+  const double limit = 0.999 * design[refused][0];
+  ASSERT_GT(limit, 2.5 * kKappa);  // far above the minimum
+  kappa.apply = [limit](ModelParameters* m, double v) {
+    if (v > limit) throw std::invalid_argument("kappa above the rig's limit");
+    m->contact.kappa = v;
+  };
+  problem.parameters = {kappa, stiffness};
+  const CalibrationResult result = Calibrate(problem, options);
+  std::cout << result.BriefReport();
+  ASSERT_EQ(result.status, CalibrationStatus::kConverged) << result.BriefReport();
+  const MultiStartResult& ms = result.multistart;
+  ASSERT_EQ(ms.outcomes.size(), 4u);
+  EXPECT_EQ(ms.failed, 1);
+  const StartOutcome& failed = ms.outcomes[refused];
+  EXPECT_FALSE(failed.ok());
+  EXPECT_EQ(failed.status, "simulation_failure");
+  EXPECT_NE(failed.message.find("kappa above the rig's limit"), std::string::npos) << failed.message;
+  EXPECT_EQ(failed.cluster, -1);
+  EXPECT_EQ(failed.initial, design[refused]);
+  // reported on the console and in the notes, not dropped
+  EXPECT_NE(result.BriefReport().find("simulation_failure"), std::string::npos);
+  EXPECT_TRUE(std::any_of(result.notes.begin(), result.notes.end(), [&](const std::string& note) {
+    return note.find("start " + std::to_string(refused) + " (from") != std::string::npos;
+  }));
+  // the others: the best minimum at the truth, reached from more than one start; a fit that ran into the
+  // refused region stops at its edge (its evaluations fail there), far worse: clearly not the best
+  EXPECT_TRUE(ms.decided) << ms.BriefReport();
+  EXPECT_GE(ms.minima[0].starts.size(), 2u) << ms.BriefReport();
+  for (std::size_t c = 1; c < ms.minima.size(); ++c) EXPECT_GT(ms.minima[c].delta_chi2, kProfileThreshold95);
+  EXPECT_LT(std::abs(result.estimates[0].value - kKappa), 2 * result.estimates[0].standard_error);
 }
 
 }  // namespace

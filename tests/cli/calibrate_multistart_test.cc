@@ -88,7 +88,10 @@ TEST_F(CalibrateMultiStart, TheStartsAndTheirMinimaAreInTheSummaryAndOnTheConsol
       EXPECT_EQ(v["state"], "pass") << v.dump();
     }
   // the console: a line per start, the table and the verdict
-  for (int k = 0; k < 3; ++k) EXPECT_THAT(console, HasSubstr("tdb: start " + std::to_string(k) + " (of 3) converged"));
+  for (int k = 0; k < 3; ++k)
+    EXPECT_THAT(console, ::testing::ContainsRegex("tdb: start " + std::to_string(k) +
+                                                  " \\(of 3\\) converged  cost [0-9.e+]+  [0-9]+ iterations  "
+                                                  "[0-9.]+ s\n"));
   EXPECT_THAT(console, HasSubstr("multi-start: 3 starts (seed 2"));
   EXPECT_THAT(console, HasSubstr("every converged start ended in the estimate's minimum"));
 }
