@@ -65,8 +65,9 @@ std::string PathPlot(const Json& ms, std::size_t j, const std::string& key, cons
   }
   if (!std::isfinite(lo)) return "";
   series.push_back(starts);
-  for (PlotSeries& end : minima)
-    if (!end.columns.empty()) series.push_back(end);
+  // the minima in order, the best first; the ends in none last
+  for (std::size_t slot = 1; slot <= minima.size(); ++slot)
+    if (!minima[slot % minima.size()].columns.empty()) series.push_back(minima[slot % minima.size()]);
   const int n = ms.value("starts", 1);
   std::string extra = fmt::format("set yrange [{}:{}]\nset ytics 1", -0.5, n - 0.5);
   if (lo > 0 && hi / lo > 3) extra += "\nset logscale x\nset format x '%.0e'";
@@ -86,13 +87,14 @@ std::string MultiStartHtml(const Json& ms, std::vector<std::string>* svgs) {
   std::string html = fmt::format(
       "<p>The fit from {} starts: the given initial values (start 0) and a seeded Latin hypercube (seed {}) in the "
       "bounds, ln(value) for a log-scaled key; {} fits at once × {} simulation thread(s), {} s, {} simulations. Two "
-      "end points are one minimum when the linearized Δχ² between them (the information J<sup>T</sup>J at the best, "
-      "the offsets re-fitted) is below {}²; a minimum whose Δχ² = 2 Δcost / s² to the best is below {} is one the "
+      "end points are one minimum when they lie within {} standard error of each other: the square root of the "
+      "linearized Δχ² between them (the information J<sup>T</sup>J at the best, the offsets re-fitted); a minimum whose Δχ² = 2 Δcost / s² to the best is below {} is one the "
       "data do not tell from it.</p>\n",
       ms.value("starts", 0), ms.value("seed", 0), ms.value("fits_at_once", 0), ms.value("threads_per_fit", 0),
       Number(ms.value("wall_time_s", Json())), ms.value("simulations", 0),
       Number(ms.value("same_minimum_standard_errors", Json())), Number(ms.value("threshold_delta_chi2", Json())));
-  html += fmt::format("<p class=\"{}\"><b>{}</b></p>\n", decided ? "note" : "review",
+  // undecided: in the review colour of the verdict tables
+  html += fmt::format("<p{}><b>{}</b></p>\n", decided ? "" : " style=\"background: #fbeec8; padding: 0.3em 0.5em\"",
                       Escape(ms.value("verdict", std::string())));
   html += "<table><tr><th>start</th><th>from</th><th>to</th><th>cost</th><th>Δχ²</th><th>distance [SE]</th>"
           "<th>minimum</th><th>status</th></tr>\n";
