@@ -34,7 +34,10 @@ std::string Study(const std::string& drop_extra, const std::string& series, int 
          "    - {key: contact.kappa, lower: 0.01 s/m, upper: 1 s/m, initial: 0.2 s/m}\n"
          "    - {key: tdb.support.axial_stiffness, lower: 1e8 N/m, upper: 1e10 N/m, initial: 2e9 N/m, scale: log}\n"
          "  time_series:\n" +
-         series + "  max_iterations: " + std::to_string(max_iterations) + "\n";
+         series + "  max_iterations: " + std::to_string(max_iterations) +
+         "\n"
+         // one fit, whose progress lines are the result's (with several starts they follow start 0 only)
+         "  multistart: false\n";
 }
 
 class CalibrateOptions : public tdb_test::FolderTest {

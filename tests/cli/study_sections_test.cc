@@ -186,7 +186,7 @@ TEST(DidYouMean, ANameFarFromEveryKeyListsTheKeys) {
             "local_algorithm, max_evaluations, max_time, xtol_rel, ftol_rel, initial_step, feasibility_tolerance");
   EXPECT_EQ(ErrorOf(With(kCalibrate, "  loss: {kind: none}", "  weights: {kind: none}")),
             "s.yaml:14:3: calibrate.weights: unknown key; the keys of 'calibrate' are: drops, parameters, "
-            "time_series, features, loss, max_iterations, relative_tolerance, threads, profile");
+            "time_series, features, loss, max_iterations, relative_tolerance, threads, profile, multistart");
 }
 
 TEST(SectionKeys, WrittenTwiceOrMissing) {

@@ -1,6 +1,7 @@
 // The design-review report of a calibrate run, on a small synthetic fit (1 drop of 40 ms, contact.kappa and
-// tdb.support.axial_stiffness, a fitted z sensor offset): well formed and self-contained, its sections, seven (five, and a profile per parameter)
-// labelled SVG plots (measured against simulated and residuals per channel, the cost history), the estimates
+// tdb.support.axial_stiffness, a fitted z sensor offset): well formed and self-contained, its sections, nine
+// (five, and a multi-start plot and a profile per parameter) labelled SVG plots (measured against simulated and
+// residuals per channel, the cost history), the estimates
 // with their standard errors, a p x p correlation matrix with 1 on its diagonal, the verdicts summary.json holds
 // (none made up when it holds none), and the reports of interrupted runs, which say what is missing.
 #include <cmath>
@@ -46,7 +47,8 @@ constexpr char kStudy[] =
     "  time_series:\n"
     "    - {channel: z, sigma: 1 um, until: 40 ms, estimate_offset: true}\n"
     "    - {channel: axial_force, sigma: 200 N, until: 40 ms}\n"
-    "  max_iterations: 30\n";
+    "  max_iterations: 30\n"
+    "  multistart: {starts: 2}\n";  // the section and its plots at the least cost (each test runs the fit)
 
 class ReportCalibrateTest : public ::testing::Test {
  protected:
@@ -109,7 +111,8 @@ TEST_F(ReportCalibrateTest, IsWellFormedSelfContainedAndHasItsSections) {
   EXPECT_TRUE(outcome.missing.empty());
   const std::string html = Read(outcome.path);
   tdb_test::ExpectWellFormedAndSelfContained(html);
-  tdb_test::ExpectSections(html, {"Verdicts", "Estimates", "Correlation matrix", "Identifiability", "Measured and simulated",
+  tdb_test::ExpectSections(html, {"Verdicts", "Estimates", "Correlation matrix", "Identifiability", "Multi-start",
+                                  "Measured and simulated",
                                   "Residuals", "Fit statistics", "What the study fits", "Inputs", "Provenance"});
   EXPECT_THAT(html, Not(HasSubstr("This run is incomplete")));
   // the verdicts of the review, a sensor offset, the residual RMS per term, the calibrated study
@@ -121,16 +124,18 @@ TEST_F(ReportCalibrateTest, IsWellFormedSelfContainedAndHasItsSections) {
   EXPECT_THAT(html, HasSubstr("SHA-256"));
 }
 
-// 5 fit plots and a profile (calibrate.profile is on by default) per fitted parameter: 2
-TEST_F(ReportCalibrateTest, HasSevenPlotsEachAValidLightSvgWithLabelledAxes) {
+// 5 fit plots, and per fitted parameter (2) a multi-start plot and a profile (calibrate.profile is on by default)
+TEST_F(ReportCalibrateTest, HasNinePlotsEachAValidLightSvgWithLabelledAxes) {
   const tdb::report::ReportOutcome outcome = tdb::report::BuildReport(run_);
-  EXPECT_EQ(outcome.plots, 7);
+  EXPECT_EQ(outcome.plots, 9);
   const std::string html = Read(outcome.path);
   const std::vector<std::string> svgs = tdb_test::SvgElements(html);
-  ASSERT_EQ(svgs.size(), 7u);
-  // the profiles (their section comes first), measured against simulated per channel, the residuals per
-  // channel (σ on the left, the unit on the right), the cost history
+  ASSERT_EQ(svgs.size(), 9u);
+  // where each start went and the profiles (their sections come first), measured against simulated per
+  // channel, the residuals per channel (σ on the left, the unit on the right), the cost history
   const std::vector<std::vector<std::string>> labels = {
+      {"contact.kappa [s/m]", "start [-]", "end in the best minimum"},
+      {"tdb.support.axial_stiffness [N/m]", "start [-]", "end in the best minimum"},
       {"Δχ² [-]", "95 % threshold Δχ² = 3.841", "estimate"},
       {"Δχ² [-]", "95 % threshold Δχ² = 3.841", "estimate"},
       {"t [ms]", "z [µm]", "measured − fitted offset", "simulated, fitted"},
@@ -245,7 +250,7 @@ TEST_F(ReportCalibrateTest, ASummaryWithoutVerdictsSaysTheyAreMissing) {
   EXPECT_EQ(Row(html, "fit"), "") << "no verdict is made up";
   // the rest of the report is still there
   tdb_test::ExpectSections(html, {"Verdicts", "Estimates", "Correlation matrix", "Residuals", "Fit statistics"});
-  EXPECT_EQ(outcome.plots, 7);
+  EXPECT_EQ(outcome.plots, 9);
 }
 
 TEST_F(ReportCalibrateTest, AnInterruptedRunGetsAReportThatSaysWhatIsMissing) {
@@ -271,9 +276,9 @@ TEST_F(ReportCalibrateTest, ARunWithoutTracesStillShowsTheEstimates) {
   const tdb::report::ReportOutcome outcome = tdb::report::BuildReport(partial);
   ASSERT_EQ(outcome.missing.size(), 1u);
   EXPECT_THAT(outcome.missing[0], HasSubstr("traces.csv"));
-  EXPECT_EQ(outcome.plots, 3);  // the cost history and the two profiles (from summary.json)
+  EXPECT_EQ(outcome.plots, 5);  // the cost history, the two multi-start plots and the two profiles (summary.json)
   const std::string html = Read(outcome.path);
-  EXPECT_EQ(Count(html, "<svg"), 3);
+  EXPECT_EQ(Count(html, "<svg"), 5);
   tdb_test::ExpectSections(html, {"Estimates", "Correlation matrix", "Residuals", "Fit statistics"});
   EXPECT_THAT(html, Not(HasSubstr("<h2>Measured and simulated")));
 }
