@@ -11,6 +11,7 @@ add_library(tdb_calibration STATIC
   measured_drop.cc
   multistart.cc
   problem.cc
+  posterior.cc
   profile.cc
   synthetic_data.cc)
 add_library(tdb::calibration ALIAS tdb_calibration)

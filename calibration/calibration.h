@@ -24,6 +24,7 @@
 #include "calibration/features.h"
 #include "calibration/multistart.h"
 #include "calibration/problem.h"
+#include "calibration/posterior.h"
 #include "calibration/profile.h"
 #include "core/parameters.h"
 
@@ -138,6 +139,7 @@ struct CalibrationResult {
   std::vector<IterationRecord> history;
   ProfileLikelihood profile;  // computed when CalibrationOptions::profile_points > 0 and the fit gave estimates
   MultiStartResult multistart;  // computed when CalibrationOptions::starts > 1 (multistart.h)
+  Posterior posterior;        // sampled when CalibrationOptions::posterior.steps > 0 and the fit gave estimates
   ModelParameters fitted_model;  // the base model with the estimates applied (no drop scenario)
   long simulations = 0;          // [-] drops simulated, including the differences
   long failed_simulations = 0;   // [-] of those, failed (or whose model setters threw)

@@ -58,6 +58,8 @@ bool CalibrationOptions::IsValid(std::string* why) const {
     out << "profile_max_iterations " << profile_max_iterations << " must be >= 1";
   else if (starts < 1 || starts > 64)
     out << "starts " << starts << " must be in [1, 64] (1 = the given start only)";
+  else if (std::string posterior_why; !posterior.IsValid(&posterior_why))
+    out << posterior_why;
   if (out.tellp() == 0) return true;
   if (why) *why = out.str();
   return false;

@@ -13,6 +13,7 @@
 
 #include "calibration/features.h"
 #include "calibration/measured_drop.h"
+#include "calibration/posterior.h"
 #include "core/parameters.h"
 
 namespace tdb::calibration {
@@ -149,6 +150,8 @@ struct CalibrationOptions {
   // called as each start's fit ends (from the fits' threads, one call at a time); empty: none. With starts > 1,
   // on_iteration follows the fit from the given start only.
   std::function<void(const StartOutcome&)> on_start;
+  // Bayesian posterior by MCMC (posterior.h), off by default (steps = 0): walkers x steps simulations per drop
+  PosteriorOptions posterior;
   bool IsValid(std::string* why) const;
 };
 
