@@ -10,6 +10,7 @@ add_library(tdb_calibration STATIC
   fit_setup.cc
   measured_drop.cc
   nuisance.cc
+  multistart.cc
   problem.cc
   posterior.cc
   profile.cc

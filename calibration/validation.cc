@@ -398,6 +398,8 @@ ValidationResult LeaveOneDropOut(const CalibrationProblem& problem, const Calibr
   sub_options.profile_points = 0;
   sub_options.posterior.steps = 0;  // the posterior is the full fit's, not each sub-fit's
   sub_options.posterior.on_step = nullptr;
+  sub_options.starts = 1;  // warm-started at the full fit's estimate: the multi-start is the full fit's
+  sub_options.on_start = nullptr;
   sub_options.on_iteration = nullptr;
   sub_options.max_iterations = std::min(options.max_iterations, validation.max_iterations);
   for (std::size_t d = 0; d < problem.drops.size(); ++d) {

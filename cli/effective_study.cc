@@ -356,6 +356,7 @@ calibrate:
   validation: {kind: leave_one_drop_out, samples: 32}   # or none: fit on all but one drop, predict the held-out one
   jacobian: central_differences              # | sensitivities | sensitivities_at_estimate (the covariance's exact)
   profile: {points_per_side: 6}              # profile likelihood of each parameter (false: none)
+  multistart: {starts: 4}                    # fits from a space-filling design of starts (false: the given one)
   # posterior: {steps: 400}                  # optional Bayesian posterior by MCMC (walkers x steps simulations)
 )";
 
@@ -407,6 +408,7 @@ std::string CalibrateSectionYaml(const CalibrateDefinition* definition) {
                        o.profile_max_iterations);
   else
     out += "  profile: false\n";
+  out += fmt::format("  multistart: {{starts: {}, seed: {}}}\n", o.starts, o.multistart_seed);
   if (o.posterior.steps > 0)
     out += fmt::format("  posterior: {{steps: {}, walkers: {}, burn_in: {}, seed: {}}}\n", o.posterior.steps,
                        o.posterior.walkers, Num(o.posterior.burn_in), o.posterior.seed);

@@ -5,6 +5,7 @@ add_library(tdb_report STATIC
   calibrate.cc
   calibrate_posterior.cc
   calibrate_validation.cc
+  calibrate_multistart.cc
   compare.cc
   gnuplot.cc
   html.cc

@@ -23,6 +23,7 @@
 #include "calibration/profile.h"
 #include "cli/csv.h"
 #include "report/calibrate_posterior.h"
+#include "report/calibrate_multistart.h"
 #include "report/gnuplot.h"
 #include "report/kinds.h"
 #include "study/calibration_verdicts.h"
@@ -730,7 +731,7 @@ KindReport CalibrateReport(const fs::path& folder, const Study& study, const Jso
     body += "<p>The calibrated model: <code>calibrated.yaml</code> in this folder, a simulate study with the fitted "
             "values (<code>tdb run calibrated.yaml</code>).</p>\n";
 
-  std::vector<std::string> profile_svgs, posterior_svgs;
+  std::vector<std::string> profile_svgs, posterior_svgs, multistart_svgs;
   if (have_result) {
     body += "<h2>Estimates</h2>\n<p>Standard errors from the Ceres covariance scaled by s²; the 95 % interval is "
             "±1.96 SE, multiplicative (× / ÷ exp(1.96 SE of ln)) for a log-scaled key. They assume independent Gaussian "
@@ -738,6 +739,8 @@ KindReport CalibrateReport(const fs::path& folder, const Study& study, const Jso
             EstimatesHtml(c, definition) + OffsetsHtml(c) + GainsAndTimeOffsetsHtml(c);
     body += "<h2>Correlation matrix</h2>\n" + CorrelationHtml(c);
     body += "<h2>Identifiability</h2>\n" + IdentifiabilityHtml(c);
+    const std::string multistart_html = MultiStartHtml(c.value("multistart", Json::object()), &multistart_svgs);
+    if (!multistart_html.empty()) body += "<h2>Multi-start</h2>\n" + multistart_html;
     const std::string profile_html = ProfileHtml(c.value("profile", Json::object()), &profile_svgs);
     if (!profile_html.empty()) body += "<h2>Profile likelihood</h2>\n" + profile_html;
     const std::string posterior_html = PosteriorHtml(folder, c, &posterior_svgs);
@@ -780,7 +783,7 @@ KindReport CalibrateReport(const fs::path& folder, const Study& study, const Jso
             PlotsHtml(cost_svgs) + "</div>\n";
   }
   report.plots = static_cast<int>(trace_svgs.size() + residual_svgs.size() + cost_svgs.size() + profile_svgs.size() +
-                                   posterior_svgs.size()) +
+                                   posterior_svgs.size() + multistart_svgs.size()) +
                  validation_plots;
 
   if (definition) body += "<h2>What the study fits</h2>\n" + ProblemHtml(*definition);
