@@ -261,8 +261,14 @@ bool DropsCostFunction::EvaluateImpl(const double* x, double* residuals, double*
   const std::size_t p = setup_.parameters, q = setup_.nuisances(), n = setup_.residuals;
   const std::vector<double> u = setup_.SimulationKey(x);  // model coordinates and time offsets
   std::lock_guard<std::mutex> lock(mutex_);
-  const CachedPoint* point = PointLocked(u, jacobian != nullptr);
+  const CachedPoint* point = PointLocked(u, jacobian != nullptr && !hold_model_);
   if (!point) return false;
+  CachedPoint held;  // with the model held: the centre with zero model columns
+  if (jacobian && hold_model_ && point->jacobian.size() == 0) {
+    held = *point;
+    held.jacobian = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(p));
+    point = &held;
+  }
   // offsets, gains, and the time offsets' columns (calibration/nuisance.h)
   Eigen::VectorXd r;
   Eigen::MatrixXd full_jacobian;

@@ -121,6 +121,10 @@ class DropsCostFunction final : public ceres::CostFunction {
   // ones by differences are dropped; the centres are kept). No effect with the other methods.
   void BeginEstimate();
 
+  // For a solve with the model coordinates held (the posterior's nuisance re-fit): the Jacobians asked for have
+  // zero model columns and cost no simulation beyond the centre; only the nuisance columns are computed.
+  void HoldModelCoordinates() { hold_model_ = true; }
+
   // The evaluated point at model coordinates u (simulating it when not cached); nullptr when a centre
   // simulation (or, with the Jacobian, both sides of a difference) failed.
   const CachedPoint* Point(const std::vector<double>& u, bool with_jacobian) const;
@@ -137,6 +141,7 @@ class DropsCostFunction final : public ceres::CostFunction {
   const Evaluator& evaluator_;
   std::unique_ptr<ceres::LossFunction> loss_;
   mutable bool sensitivities_ = false;  // the Jacobians by forward sensitivities (else by differences)
+  bool hold_model_ = false;             // HoldModelCoordinates
   mutable std::mutex mutex_;
   mutable std::list<CachedPoint> cache_;
   mutable Eigen::VectorXd last_residuals_;  // as Ceres sees them (offsets and loss applied), of the latest

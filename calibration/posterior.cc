@@ -62,7 +62,9 @@ class LogDensity {
   LogDensity(const CalibrationProblem& problem, const Setup& setup, const CalibrationOptions& options,
              const Evaluator& evaluator, const std::vector<double>& nuisance, double scale)
       : problem_(problem), setup_(setup), cost_(problem, setup, options, evaluator),
-        nuisance_(nuisance), scale_(scale) {}
+        nuisance_(nuisance), scale_(scale) {
+    cost_.HoldModelCoordinates();  // the nuisance re-fit needs no model columns
+  }
 
   double operator()(const std::vector<double>& model, bool* failed) {
     *failed = false;
