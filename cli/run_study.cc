@@ -101,7 +101,7 @@ RunOutcome RunCalibrateStudy(const Study& study, const std::filesystem::path& fo
   outcome.brief += run.validation.BriefReport();
   outcome.brief += study::VerdictLines(run.verdicts);
   outcome.files = std::string("study.yaml, summary.json, traces.csv") + (run.validation.computed ? ", validation.csv" : "") +
-                  (result.ok() ? ", calibrated.yaml" : "");
+                  (result.posterior.draws.rows() > 0 ? ", posterior.csv" : "") + (result.ok() ? ", calibrated.yaml" : "");
   if (result.status == cal::CalibrationStatus::kInvalidInput) {
     outcome.status = RunStatus::kRejected;
     outcome.problem = "the calibration rejected the study: " + result.message;

@@ -36,6 +36,12 @@ std::string Histogram(const std::string& key, const std::string& unit, bool log_
   const double lo = *lo_it, hi = *hi_it;
   if (!(hi > lo)) return "";
   const bool log_axis = log_scale && hi / lo > 3;
+  // a narrow sample as % from its median (tics of 1.0001e9 do not read), as the profile plots do
+  std::vector<double> sorted = values;
+  std::sort(sorted.begin(), sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  const bool relative = !log_axis && median != 0 && (hi - lo) / std::abs(median) < 0.2;
+  auto shown = [&](double v) { return relative ? 100 * (v / median - 1) : v; };
   auto t = [&](double v) { return log_axis ? std::log(v) : v; };
   auto back = [&](double u) { return log_axis ? std::exp(u) : u; };
   const int bins = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(values.size()))), 10, 40);
@@ -48,8 +54,8 @@ std::string Histogram(const std::string& key, const std::string& unit, bool log_
   for (int b = 0; b < bins; ++b) {
     // density per unit of the axis, so that bins of a log axis compare
     const double density = counts[b] / (values.size() * (back(t(lo) + (b + 1) * width) - back(t(lo) + b * width)));
-    bars.columns[0].push_back(back(t(lo) + b * width)), bars.columns[1].push_back(density);
-    bars.columns[0].push_back(back(t(lo) + (b + 1) * width)), bars.columns[1].push_back(density);
+    bars.columns[0].push_back(shown(back(t(lo) + b * width))), bars.columns[1].push_back(density);
+    bars.columns[0].push_back(shown(back(t(lo) + (b + 1) * width))), bars.columns[1].push_back(density);
     peak = std::max(peak, density);
   }
   bars.style = "lines lw 1.5 lc rgb '#1f77b4'";
@@ -57,7 +63,7 @@ std::string Histogram(const std::string& key, const std::string& unit, bool log_
   auto vertical = [&](double x, const std::string& style, const std::string& title) {
     PlotSeries line;
     if (!std::isfinite(x)) return line;
-    line.columns = {{x, x}, {0, 1.05 * peak}};
+    line.columns = {{shown(x), shown(x)}, {0, 1.05 * peak}};
     line.style = style;
     line.title = title;
     return line;
@@ -70,9 +76,17 @@ std::string Histogram(const std::string& key, const std::string& unit, bool log_
     if (!s.columns.empty()) series.push_back(s);
   std::string extra = fmt::format("set yrange [0:{}]", 1.1 * peak);
   if (log_axis) extra += "\nset logscale x\nset format x '%.0e'";
-  else extra += "\nset format x '%.4g'\nset xtics rotate by -30";
+  else {
+    // about four tics at a 1-2-5 step: gnuplot's own crowd a narrow range
+    const double x_lo = shown(lo), x_hi = shown(hi), raw = (x_hi - x_lo) / 4;
+    const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+    const double step = raw / decade < 2 ? 2 * decade : raw / decade < 5 ? 5 * decade : 10 * decade;
+    extra += fmt::format("\nset format x '%g'\nset xtics {}", step);
+  }
   extra += "\nset format y ''";
-  return RenderSvg({"posterior of " + key, fmt::format("{} [{}]", key, unit), "density", series, extra,
+  const std::string x_label = relative ? fmt::format("{} − median [% of {:.6g}]", key, median)
+                                       : fmt::format("{} [{}]", key, unit);
+  return RenderSvg({"posterior of " + key, x_label, "density", series, extra,
                     kPlotWidthPx, kPlotHeightPx});
 }
 
