@@ -4,8 +4,10 @@
 #define TDB_TESTS_CALIBRATION_CALIBRATION_TEST_SUPPORT_H_
 
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "calibration/calibration.h"
@@ -27,40 +29,35 @@ inline SimulationOptions DropOptions(double duration = kDuration) {
   return options;
 }
 
-inline FittedParameter Kappa(double initial) {
+// A fitted parameter: the dotted key, its SI unit, how it is set, start and bounds.
+inline FittedParameter MakeParameter(std::string name, std::string unit, std::function<void(ModelParameters*, double)> apply,
+                                     double initial, double lower, double upper, bool log_scale) {
   FittedParameter p;
-  p.name = "contact.kappa";
-  p.unit = "s/m";
-  p.apply = [](ModelParameters* m, double v) { m->contact.kappa = v; };
+  p.name = std::move(name);
+  p.unit = std::move(unit);
+  p.apply = std::move(apply);
   p.initial = initial;
-  p.lower = 0.0;
-  p.upper = 2.0;
+  p.lower = lower;
+  p.upper = upper;
+  p.log_scale = log_scale;
   return p;
 }
 
+inline FittedParameter Kappa(double initial) {
+  return MakeParameter("contact.kappa", "s/m", [](ModelParameters* m, double v) { m->contact.kappa = v; }, initial,
+                       0.0, 2.0, false);
+}
+
 inline FittedParameter SupportAxialStiffness(double initial) {
-  FittedParameter p;
-  p.name = "tdb.support.axial_stiffness";
-  p.unit = "N/m";
-  p.apply = [](ModelParameters* m, double v) { m->tdb.support.axial_stiffness = v; };
-  p.initial = initial;
-  p.lower = 1e7;
-  p.upper = 1e11;
-  p.log_scale = true;
-  return p;
+  return MakeParameter("tdb.support.axial_stiffness", "N/m",
+                       [](ModelParameters* m, double v) { m->tdb.support.axial_stiffness = v; }, initial, 1e7, 1e11,
+                       true);
 }
 
 // The ball set's radial damping: an axial bounce before radial contact barely excites it (identifiability_test.cc)
 inline FittedParameter BallRadialDamping() {
-  FittedParameter p;
-  p.name = "tdb.balls.radial_damping";
-  p.unit = "N*s/m";
-  p.apply = [](ModelParameters* m, double v) { m->tdb.balls.radial_damping = v; };
-  p.initial = 3e3;
-  p.lower = 1.0;
-  p.upper = 1e7;
-  p.log_scale = true;
-  return p;
+  return MakeParameter("tdb.balls.radial_damping", "N*s/m",
+                       [](ModelParameters* m, double v) { m->tdb.balls.radial_damping = v; }, 3e3, 1.0, 1e7, true);
 }
 
 // A synthetic drop at axial clearance c_a from the default (true) model, sampled on z and axial_force.

@@ -20,26 +20,13 @@ namespace {
 using namespace testing;
 
 FittedParameter ContactAxialStiffness(double initial) {
-  FittedParameter p;
-  p.name = "contact.axial.stiffness";
-  p.unit = "N/m^1.5";
-  p.apply = [](ModelParameters* m, double v) { m->contact.axial.stiffness = v; };
-  p.initial = initial;
-  p.lower = 1e10;
-  p.upper = 1e14;
-  p.log_scale = true;
-  return p;
+  return MakeParameter("contact.axial.stiffness", "N/m^1.5",
+                       [](ModelParameters* m, double v) { m->contact.axial.stiffness = v; }, initial, 1e10, 1e14, true);
 }
 
 FittedParameter AxialKappa(double initial) {
-  FittedParameter p;
-  p.name = "contact.axial.kappa";
-  p.unit = "s/m";
-  p.apply = [](ModelParameters* m, double v) { m->contact.axial.kappa = v; };
-  p.initial = initial;
-  p.lower = 0.0;
-  p.upper = 2.0;
-  return p;
+  return MakeParameter("contact.axial.kappa", "s/m", [](ModelParameters* m, double v) { m->contact.axial.kappa = v; },
+                       initial, 0.0, 2.0, false);
 }
 
 bool Covers(const ParameterProfile& profile, double truth) {

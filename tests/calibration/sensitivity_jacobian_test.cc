@@ -31,14 +31,9 @@ CalibrationProblem ShortBounce() {
   CalibrationProblem problem;
   problem.drops.push_back(SyntheticAxialDrop(0.3e-3, 5, kShortDrop));
   // off the truth (0.1 s/m, 1e9 N/m): the residuals are not noise alone
-  FittedParameter damping;
-  damping.name = "tdb.support.axial_damping";
-  damping.unit = "N*s/m";
-  damping.apply = [](ModelParameters* m, double v) { m->tdb.support.axial_damping = v; };
-  damping.initial = 2e5;
-  damping.lower = 1e3;
-  damping.upper = 1e7;
-  damping.log_scale = true;
+  const FittedParameter damping =
+      MakeParameter("tdb.support.axial_damping", "N*s/m",
+                    [](ModelParameters* m, double v) { m->tdb.support.axial_damping = v; }, 2e5, 1e3, 1e7, true);
   problem.parameters = {Kappa(0.2), SupportAxialStiffness(2e9), damping};
   AddAxialResiduals(&problem);
   return problem;
