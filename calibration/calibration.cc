@@ -256,7 +256,10 @@ FitOutcome FitFromStart(const CalibrationProblem& problem, const Setup& setup, c
 
 }  // namespace internal
 
-CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrationOptions& options) {
+namespace {
+
+// One fit (from one start or a multi-start) with its covariance, profiles, posterior and notes.
+CalibrationResult CalibrateOnce(const CalibrationProblem& problem, const CalibrationOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   CalibrationResult result;
   result.fitted_model = problem.model;
@@ -615,6 +618,63 @@ CalibrationResult Calibrate(const CalibrationProblem& problem, const Calibration
                               " simulations failed during the fit (Ceres shortened those steps); the last: " +
                               result.last_failure);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+// Restarts after a profile found a lower cost than the fit's: at most this many (each a whole fit and profiles)
+constexpr int kMaxProfileRestarts = 2;
+
+}  // namespace
+
+// The fit; when a profile finds a point clearly below the fit's cost (the fit stopped short of the minimum,
+// profile.h) after a converged fit, the fit is run again from that point (its parameters as the initial values, a single start), so
+// that the estimate, its covariance and its profiles are the lower minimum's. What the user started from stays
+// the result's "initial" (values, cost, residuals, traces).
+CalibrationResult Calibrate(const CalibrationProblem& problem, const CalibrationOptions& options) {
+  CalibrationResult result = CalibrateOnce(problem, options);
+  // only after a converged fit: one stopped by max_iterations is already no verified minimum, and a restart would
+  // spend iterations the study capped
+  for (int restart = 1; restart <= kMaxProfileRestarts && result.status == CalibrationStatus::kConverged &&
+                        result.profile.found_lower_minimum &&
+                        result.profile.lowest_coordinates.size() >= problem.parameters.size();
+       ++restart) {
+    CalibrationProblem from_there = problem;
+    for (std::size_t j = 0; j < problem.parameters.size(); ++j)
+      from_there.parameters[j].initial = std::clamp(
+          internal::FromFitted(problem.parameters[j], result.profile.lowest_coordinates[j]),
+          problem.parameters[j].lower, problem.parameters[j].upper);
+    CalibrationOptions single = options;
+    single.starts = 1;  // the multi-start, if any, ran in the first fit; its record is kept below
+    CalibrationResult again = CalibrateOnce(from_there, single);
+    if (!again.ok() || !(again.final_cost < result.final_cost)) {
+      result.warnings.push_back("the fit restarted from the lower point the profile of " +
+                                result.profile.lowest_parameter + " found did not end lower (" +
+                                (again.ok() ? "cost " + Num(again.final_cost, 7) : std::string(again.message)) +
+                                "): the estimate is the first fit's");
+      break;
+    }
+    again.notes.insert(again.notes.begin(),
+                       "the profile of " + result.profile.lowest_parameter + " found a cost below the fit's (delta "
+                       "chi^2 " + Num(result.profile.lowest_delta_chi2, 3) + "): the fit was restarted from there "
+                       "(restart " + std::to_string(restart) + "), cost " + Num(result.final_cost, 7) + " -> " +
+                       Num(again.final_cost, 7));
+    // the user's start stays the initial point of the result
+    for (std::size_t j = 0; j < again.estimates.size() && j < result.estimates.size(); ++j)
+      again.estimates[j].initial = result.estimates[j].initial;
+    again.initial_cost = result.initial_cost;
+    for (std::size_t k = 0; k < again.residuals.size() && k < result.residuals.size(); ++k)
+      again.residuals[k].initial_rms = result.residuals[k].initial_rms;
+    for (std::size_t k = 0; k < again.features.size() && k < result.features.size(); ++k)
+      again.features[k].initial_simulated = result.features[k].initial_simulated;
+    for (std::size_t k = 0; k < again.traces.size() && k < result.traces.size(); ++k)
+      if (again.traces[k].times.size() == result.traces[k].times.size())
+        again.traces[k].initial_simulated = result.traces[k].initial_simulated;
+    if (result.multistart.computed) again.multistart = result.multistart;
+    again.simulations += result.simulations;
+    again.failed_simulations += result.failed_simulations;
+    again.wall_time_s += result.wall_time_s;
+    result = std::move(again);
+  }
   return result;
 }
 

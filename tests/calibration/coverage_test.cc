@@ -6,6 +6,7 @@
 // And the case the issue was filed on: at a low impact speed (kappa v ~ 0.008, restitution ~ 0.99) the axial
 // kappa is barely seen; it must be reported "not identifiable from these data" with the range the data allow,
 // not a tight standard error.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -78,18 +79,17 @@ TEST(Coverage, ProfileIntervalsOfTheStiffnessesCoverTheTruthInAtLeast18Of20Noise
 // cell to 2 kN, ~1.5 % of the first impact) over the first 20 ms (the first impact and two bounces).
 constexpr double kRigSigmaZ = 5e-6;       // [m]
 constexpr double kRigSigmaForce = 2e3;    // [N]
-MeasuredDrop LowImpactDrop(std::uint32_t seed) {
-  const double clearance = 0.3e-3;
+MeasuredDrop LowImpactDrop(std::uint32_t seed, double clearance = 0.3e-3, double sigma_force = kRigSigmaForce) {
   ModelParameters truth;
   truth.tdb.axial_clearance = clearance;
   SyntheticDropOptions synthetic;
   synthetic.sample_rate = kSampleRate;
-  synthetic.channels = {{"z", kRigSigmaZ, 0.0}, {"axial_force", kRigSigmaForce, 0.0}};
+  synthetic.channels = {{"z", kRigSigmaZ, 0.0}, {"axial_force", sigma_force, 0.0}};
   synthetic.seed = seed;
   SyntheticDropResult generated = GenerateSyntheticDrop(truth, DropOptions(0.02), synthetic);
   if (!generated.ok) throw std::runtime_error("synthetic drop: " + generated.message);
   MeasuredDrop drop = std::move(generated.drop);
-  drop.name = "c_a 0.3 mm";
+  drop.name = "c_a " + std::to_string(clearance * 1e3).substr(0, 3) + " mm";
   drop.scenario = [clearance](ModelParameters* m) { m->tdb.axial_clearance = clearance; };
   return drop;
 }
@@ -131,6 +131,41 @@ TEST(LowImpactSpeed, AxialKappaIsReportedNotIdentifiableWithTheRangeTheDataAllow
   EXPECT_TRUE(Covers(result.profile.parameters[2], truth.contact.axial.stiffness));
   std::cout << "kappa: range the data allow " << kappa.lower << " .. " << kappa.upper << " s/m ("
             << ProfileIntervalKindName(kappa.kind) << "), " << result.wall_time_s << " s\n";
+}
+
+// At 0.1 mm and a 1 kN load cell the fit from this start stops in a shallower minimum (support 9.46e8 N/m,
+// contact 6.3e12 N/m^1.5: the truth is 1e9 and 2.5e12), and the contact stiffness's profile walks down to a cost
+// far below it (delta chi^2 -33). Calibrate must restart from there and end at the lower minimum, whose intervals
+// then hold the truth.
+TEST(LowImpactSpeed, AProfileThatFindsALowerMinimumRestartsTheFit) {
+  CalibrationProblem problem;
+  problem.drops = {LowImpactDrop(77, 0.1e-3, 1e3)};
+  TimeSeriesResidual z;
+  z.channel = "z";
+  z.sigma = kRigSigmaZ;
+  TimeSeriesResidual force;
+  force.channel = "axial_force";
+  force.sigma = 1e3;
+  problem.time_series = {z, force};
+  problem.parameters = {AxialKappa(0.3), SupportAxialStiffness(2e9), ContactAxialStiffness(1e12)};
+  CalibrationOptions options;
+  options.profile_points = 4;
+  const CalibrationResult result = Calibrate(problem, options);
+  std::cout << result.BriefReport();
+  ASSERT_TRUE(result.ok()) << result.BriefReport();
+  const bool restarted = std::any_of(result.notes.begin(), result.notes.end(), [](const std::string& note) {
+    return note.find("the fit was restarted from there") != std::string::npos;
+  });
+  EXPECT_TRUE(restarted);
+  EXPECT_FALSE(result.profile.found_lower_minimum);
+  // the lower minimum is the truth's: a noise-level cost (N/2 = 201; the first fit's was 232) and the stiffnesses
+  // near the true ones (the first fit's were 5.4 % and a factor 2.5 off; one seed, so no coverage is asserted)
+  EXPECT_NEAR(result.final_cost / (0.5 * result.residual_count), 1.0, 0.1);
+  const ModelParameters truth;
+  EXPECT_LT(std::abs(std::log(result.estimates[1].value / truth.tdb.support.axial_stiffness)), 0.02);
+  EXPECT_LT(std::abs(std::log(result.estimates[2].value / truth.contact.axial.stiffness)), 0.1);
+  // what the user started from stays the result's initial point
+  EXPECT_DOUBLE_EQ(result.estimates[1].initial, 2e9);
 }
 
 }  // namespace
