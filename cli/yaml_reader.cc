@@ -1,5 +1,7 @@
 #include "cli/yaml_reader.h"
 
+#include "cli/text_input.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -133,6 +135,12 @@ struct TreeBuilder {
       CheckQuote(yaml, out.where, out.key);
       out.type = YamlNode::Type::kScalar;
       out.text = yaml.Scalar();
+      // yaml-cpp writes some escapes of a double-quoted string (\_ \N \L \P) as single Latin-1 bytes: the text
+      // would not be UTF-8, and the effective study that writes it back would be refused (fuzz finding)
+      if (FindInvalidUtf8(out.text) != std::string::npos)
+        ::tdb::cli::Fail(out.where, out.key.empty() ? "study file" : out.key,
+                         "an escape sequence of this quoted string gives a character that is not UTF-8 text "
+                         "(\\_, \\N, \\L or \\P): write the character itself");
     } else if (yaml.IsMap()) {
       out.type = YamlNode::Type::kMap;
       for (auto it = yaml.begin(); it != yaml.end(); ++it) {
