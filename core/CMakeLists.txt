@@ -6,6 +6,9 @@ add_library(tdb_core STATIC
   contact_laws.cc
   end_face_friction.cc
   drop_recorder.cc
+  drop_summary.cc
+  rigid_rotor_model.cc
+  rigid_rotor_simulation.cc
   metrics.cc
   multiscale.cc
   parallel_for.cc

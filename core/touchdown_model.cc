@@ -195,6 +195,9 @@ void TouchdownModel::Evaluate(const double* y, const ContactModes& modes, double
   // which is the paper's Lagrange system m[x_dd - e sin theta_dd - e cos theta_d^2] = F_x, ..., solved for
   // the accelerations; the paper's printed spin equation lacks R_r F_t (docs/MODEL.md §3), included in M here.
   // run-down braking on the rotor (docs/MODEL.md §14): against the spin, its work leaves the system elsewhere
+  f.rotor_force_x = fx;
+  f.rotor_force_y = fy;
+  f.rotor_moment = rotor_moment;
   const double braking = -BrakingTorqueMagnitude(p_.braking, omega_r) * SmoothSign(omega_r, t.drag.regularization_speed);
   rotor_moment += braking;
   f.dissipation[kBraking] = -braking * omega_r;
@@ -270,19 +273,22 @@ void TouchdownModel::RootFunctions(const double* y, const ContactModes& modes, d
 
 double TouchdownModel::MechanicalEnergy(const double* y, const ContactModes& modes) const {
   const RotorParameters& r = p_.rotor;
-  const TdbParameters& t = p_.tdb;
   const double e = r.eccentricity;
   const double w = y[kOmegaR];
   // rotor: mass centre velocity v_G = v_J + e w (-sin, cos)
   const double vgx = y[kVx] - e * std::sin(y[kThetaR]) * w;
   const double vgy = y[kVy] + e * std::cos(y[kThetaR]) * w;
-  double kinetic = 0.5 * r.mass * (vgx * vgx + vgy * vgy + y[kVz] * y[kVz]) + 0.5 * r.polar_inertia * w * w;
-  kinetic += 0.5 * t.inner_ring_mass * (y[kVxi] * y[kVxi] + y[kVyi] * y[kVyi] + y[kVzi] * y[kVzi]) +
-             0.5 * ring_inertia_ * y[kOmegaB] * y[kOmegaB];
-  kinetic += 0.5 * t.outer_ring_mass * (y[kVxo] * y[kVxo] + y[kVyo] * y[kVyo] + y[kVzo] * y[kVzo]);
+  const double kinetic = 0.5 * r.mass * (vgx * vgx + vgy * vgy + y[kVz] * y[kVz]) + 0.5 * r.polar_inertia * w * w;
+  return kinetic + p_.environment.gravity * r.mass * y[kZ] + BearingEnergy(y, modes);
+}
 
-  const double potential =
-      p_.environment.gravity * (r.mass * y[kZ] + t.inner_ring_mass * y[kZi] + t.outer_ring_mass * y[kZo]);
+double TouchdownModel::BearingEnergy(const double* y, const ContactModes& modes) const {
+  const TdbParameters& t = p_.tdb;
+  const double kinetic =
+      0.5 * t.inner_ring_mass * (y[kVxi] * y[kVxi] + y[kVyi] * y[kVyi] + y[kVzi] * y[kVzi]) +
+      0.5 * ring_inertia_ * y[kOmegaB] * y[kOmegaB] +
+      0.5 * t.outer_ring_mass * (y[kVxo] * y[kVxo] + y[kVyo] * y[kVyo] + y[kVzo] * y[kVzo]);
+  const double potential = p_.environment.gravity * (t.inner_ring_mass * y[kZi] + t.outer_ring_mass * y[kZo]);
 
   const BallSetParameters& b = t.balls;
   const SupportParameters& s = t.support;

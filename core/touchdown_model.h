@@ -73,6 +73,11 @@ struct ForceEvaluation {
   double drag_torque = 0;          // [N*m] on the inner ring (signed)
   double bearing_load = 0;         // [N] radial + axial ball-set load used by the drag law, with F_th
   double thermal_load = 0;         // [N] the thermally induced load F_th (paper §2.3)
+  // the contacts' load on the rotor at the journal (both contacts, without the run-down braking): what a rotor
+  // model with several TDB planes (core/rigid_rotor_model.h) sums over its planes
+  double rotor_force_x = 0;        // [N]
+  double rotor_force_y = 0;        // [N]
+  double rotor_moment = 0;         // [N*m] about the journal centre, along +z
   std::array<double, kDissipationSize> dissipation{};  // [W] >= 0 (friction power on the true slip)
 };
 
@@ -108,8 +113,11 @@ class TouchdownModel {
   // g[kRootSize] for the integrator's root finding.
   void RootFunctions(const double* y, const ContactModes& modes, double* g) const;
 
-  // Kinetic + potential + elastic energy [J] (docs/MODEL.md §6).
+  // Kinetic + potential + elastic energy [J] (docs/MODEL.md §6): the rotor's and BearingEnergy.
   double MechanicalEnergy(const double* y, const ContactModes& modes) const;
+  // The part of it that is not the rotor's: the rings' kinetic and potential energy, the ball set's, the
+  // support's and the contacts' elastic energy [J].
+  double BearingEnergy(const double* y, const ContactModes& modes) const;
 
   // Contact modes consistent with the state (used at t = 0).
   ContactModes ModesAt(const double* y) const;

@@ -1,0 +1,373 @@
+#include "core/rigid_rotor_simulation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <exception>
+#include <memory>
+#include <sstream>
+#include <vector>
+
+#include <cvodes/cvodes.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "core/cvodes_common.h"
+#include "core/drop_recorder.h"
+#include "core/drop_summary.h"
+
+namespace tdb {
+namespace {
+
+constexpr int kQuadratures = kPlanes * kDissipationSize;  // each plane's dissipated work, upper plane first
+
+struct RigidCallbackData {
+  const RigidRotorModel* model = nullptr;
+  RigidContactModes modes;
+  std::exception_ptr error;
+};
+
+int RigidRightHandSide(sunrealtype /*t*/, N_Vector y, N_Vector ydot, void* user_data) {
+  auto* data = static_cast<RigidCallbackData*>(user_data);
+  try {
+    data->model->Derivatives(N_VGetArrayPointer(y), data->modes, N_VGetArrayPointer(ydot), nullptr);
+    const double* d = N_VGetArrayPointer(ydot);
+    for (int i = 0; i < kRigidStateSize; ++i)
+      if (!std::isfinite(d[i])) return 1;  // recoverable: CVODES retries with a smaller step
+    return 0;
+  } catch (...) {
+    data->error = std::current_exception();
+    return -1;
+  }
+}
+
+int RigidDissipationRates(sunrealtype /*t*/, N_Vector y, N_Vector q_dot, void* user_data) {
+  auto* data = static_cast<RigidCallbackData*>(user_data);
+  try {
+    std::array<ForceEvaluation, kPlanes> forces;
+    RigidState unused;
+    data->model->Derivatives(N_VGetArrayPointer(y), data->modes, unused.data(), &forces);
+    double* q = N_VGetArrayPointer(q_dot);
+    for (int k = 0; k < kPlanes; ++k)
+      for (int m = 0; m < kDissipationSize; ++m) q[k * kDissipationSize + m] = forces[static_cast<std::size_t>(k)].dissipation[m];
+    return 0;
+  } catch (...) {
+    data->error = std::current_exception();
+    return -1;
+  }
+}
+
+int RigidRoots(sunrealtype /*t*/, N_Vector y, sunrealtype* g, void* user_data) {
+  auto* data = static_cast<RigidCallbackData*>(user_data);
+  try {
+    data->model->RootFunctions(N_VGetArrayPointer(y), data->modes, g);
+    return 0;
+  } catch (...) {
+    data->error = std::current_exception();
+    return -1;
+  }
+}
+
+class Session {
+ public:
+  Session() { SUNContext_Create(nullptr, &context_); }
+  ~Session() {
+    if (memory_) CVodeFree(&memory_);
+    if (solver_) SUNLinSolFree(solver_);
+    if (matrix_) SUNMatDestroy(matrix_);
+    for (N_Vector v : {y_, q_, atol_, scratch_, scratch_q_})
+      if (v) N_VDestroy(v);
+    SUNContext_Free(&context_);
+  }
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+  SUNContext context_ = nullptr;
+  void* memory_ = nullptr;
+  SUNMatrix matrix_ = nullptr;
+  SUNLinearSolver solver_ = nullptr;
+  N_Vector y_ = nullptr, q_ = nullptr, atol_ = nullptr, scratch_ = nullptr, scratch_q_ = nullptr;
+};
+
+void AddCounters(void* memory, SolverStatistics* stats) {
+  long steps = 0, rhs = 0, ls_rhs = 0, jacobians = 0, newton = 0, newton_fail = 0, error_fail = 0;
+  CVodeGetNumSteps(memory, &steps);
+  CVodeGetNumRhsEvals(memory, &rhs);
+  CVodeGetNumLinRhsEvals(memory, &ls_rhs);
+  CVodeGetNumJacEvals(memory, &jacobians);
+  CVodeGetNumNonlinSolvIters(memory, &newton);
+  CVodeGetNumNonlinSolvConvFails(memory, &newton_fail);
+  CVodeGetNumErrTestFails(memory, &error_fail);
+  stats->steps += steps;
+  stats->rhs_evaluations += rhs + ls_rhs;
+  stats->jacobian_evaluations += jacobians;
+  stats->newton_iterations += newton;
+  stats->newton_convergence_failures += newton_fail;
+  stats->error_test_failures += error_fail;
+}
+
+const char* const kRotorChannels[][2] = {
+    {"t", "s"},           {"x", "m"},          {"y", "m"},           {"tilt_x", "rad"},
+    {"tilt_y", "rad"},    {"tilt", "rad"},     {"tilt_rate_x", "rad/s"}, {"tilt_rate_y", "rad/s"},
+    {"z", "m"},           {"rotor_speed", "rad/s"}, {"energy_residual", "-"}};
+
+}  // namespace
+
+const char* WhirlShapeName(WhirlShape shape) {
+  switch (shape) {
+    case WhirlShape::kNone: return "none";
+    case WhirlShape::kCylindrical: return "cylindrical";
+    case WhirlShape::kConical: return "conical";
+    case WhirlShape::kMixed: return "mixed";
+  }
+  return "none";
+}
+
+double WhirlInPhaseIndex(const std::vector<double>& xu, const std::vector<double>& yu, const std::vector<double>& xl,
+                         const std::vector<double>& yl) {
+  std::complex<double> cross = 0;
+  double upper = 0, lower = 0;
+  for (std::size_t i = 0; i < xu.size() && i < xl.size(); ++i) {
+    const std::complex<double> u(xu[i], yu[i]), l(xl[i], yl[i]);
+    cross += u * std::conj(l);
+    upper += std::norm(u);
+    lower += std::norm(l);
+  }
+  return upper > 0 && lower > 0 ? cross.real() / std::sqrt(upper * lower) : kNotApplicable;
+}
+
+RigidRotorResult SimulateRigidRotor(const ModelParameters& upper_unresolved, const ModelParameters& lower_unresolved,
+                                    const RigidRotorGeometry& geometry, const SimulationOptions& options,
+                                    const std::optional<RigidState>& initial, const std::atomic<bool>* stop) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  RigidRotorResult result;
+  const ModelParameters upper = ResolveDerivedDefaults(upper_unresolved);
+  const ModelParameters lower = ResolveDerivedDefaults(lower_unresolved);
+  std::optional<ParameterProblem> problem = FindProblem(upper);
+  if (!problem) {
+    problem = FindProblem(lower);
+    if (problem) problem->key = "lower bearing: " + problem->key;
+  }
+  if (!problem) problem = FindProblem(geometry);
+  if (!problem) problem = FindProblem(options);
+  if (!problem && options.until != RunUntil::kDuration)
+    problem = ParameterProblem{"simulation.until", "the rigid rotor runs to simulation.duration only (for now)"};
+  if (!problem && options.integration == TimeIntegration::kMultiscale)
+    problem = ParameterProblem{"simulation.integration", "the rigid rotor is integrated in full only (for now)"};
+  if (problem) {
+    result.status = SimulationStatus::kInvalidInput;
+    result.message = problem->key + ": " + problem->message;
+    return result;
+  }
+
+  const RigidRotorModel model(upper, lower, geometry);
+  RigidCallbackData data;
+  data.model = &model;
+  const RigidState y0 = initial ? *initial : model.InitialState();
+  data.modes = model.ModesAt(y0.data());
+
+  const RotorParameters& rotor = upper.rotor;
+  const double energy_reference = 0.5 * rotor.polar_inertia * rotor.drop_speed * rotor.drop_speed +
+                                  rotor.mass * std::max(upper.environment.gravity, 1.0) * upper.tdb.axial_clearance;
+  const double dt = options.output_interval;
+  RecorderSettings recorder_settings;
+  recorder_settings.energy_reference = energy_reference;
+  recorder_settings.expected_rows = static_cast<std::size_t>(std::min(2e6, options.duration / dt + 2.0));
+  std::array<std::unique_ptr<DropRecorder>, kPlanes> recorders;
+  for (int k = 0; k < kPlanes; ++k)
+    recorders[static_cast<std::size_t>(k)] = std::make_unique<DropRecorder>(model.plane(k), recorder_settings);
+  std::array<PeakTracker, kPlanes> peaks;
+  std::vector<std::vector<double>> rotor_rows(std::size(kRotorChannels));
+  const double initial_energy = model.MechanicalEnergy(y0.data(), data.modes);
+
+  Session s;
+  const double rtol = options.relative_tolerance;
+  s.y_ = N_VNew_Serial(kRigidStateSize, s.context_);
+  s.scratch_ = N_VNew_Serial(kRigidStateSize, s.context_);
+  s.atol_ = N_VNew_Serial(kRigidStateSize, s.context_);
+  s.q_ = N_VNew_Serial(kQuadratures, s.context_);
+  s.scratch_q_ = N_VNew_Serial(kQuadratures, s.context_);
+  std::copy(y0.data(), y0.data() + kRigidStateSize, N_VGetArrayPointer(s.y_));
+  const RigidState scales = model.StateScales();
+  for (int i = 0; i < kRigidStateSize; ++i) NV_Ith_S(s.atol_, i) = rtol * scales[i];
+  N_VConst(0.0, s.q_);
+
+  std::string setup_error;
+  auto check = [&setup_error](int flag, const char* what) {
+    if (flag < 0 && setup_error.empty()) setup_error = std::string(what) + " failed (" + std::to_string(flag) + ")";
+  };
+  s.memory_ = CVodeCreate(CV_BDF, s.context_);
+  check(CVodeInit(s.memory_, RigidRightHandSide, 0.0, s.y_), "CVodeInit");
+  check(CVodeSetUserData(s.memory_, &data), "CVodeSetUserData");
+  check(CVodeSVtolerances(s.memory_, rtol, s.atol_), "CVodeSVtolerances");
+  s.matrix_ = SUNDenseMatrix(kRigidStateSize, kRigidStateSize, s.context_);
+  s.solver_ = SUNLinSol_Dense(s.y_, s.matrix_, s.context_);
+  check(CVodeSetLinearSolver(s.memory_, s.solver_, s.matrix_), "CVodeSetLinearSolver");
+  SetDropIntegratorOptions(s.memory_, options, check);
+  check(CVodeRootInit(s.memory_, kRigidRootSize, RigidRoots), "CVodeRootInit");
+  check(CVodeQuadInit(s.memory_, RigidDissipationRates, s.q_), "CVodeQuadInit");
+  if (!setup_error.empty()) {
+    result.status = SimulationStatus::kIntegratorFailure;
+    result.message = "integrator set-up: " + setup_error;
+    return result;
+  }
+
+  std::vector<double> residuals;  // the whole rotor's audit at each output time
+  auto record = [&](double t, const double* y, const double* q) {
+    double work = 0;
+    for (int m = 0; m < kQuadratures; ++m) work += q[m];
+    const double residual = (model.MechanicalEnergy(y, data.modes) + work - initial_energy) / energy_reference;
+    residuals.push_back(residual);
+    result.energy_residual = std::max(result.energy_residual, std::abs(residual));
+    for (int k = 0; k < kPlanes; ++k) {
+      State plane_y;
+      model.PlaneState(k, y, plane_y.data());
+      const AuditSegment audit{0, model.plane(k).MechanicalEnergy(plane_y.data(), data.modes.plane[static_cast<std::size_t>(k)]), 0, 0, 1};
+      recorders[static_cast<std::size_t>(k)]->Sample(t, plane_y.data(), q + k * kDissipationSize,
+                                                     data.modes.plane[static_cast<std::size_t>(k)], audit, -1);
+    }
+    const double tilt = RigidRotorModel::TiltAngle(y);
+    result.max_tilt_rad = std::max(result.max_tilt_rad, tilt);
+    const double row[] = {t, y[kRigidX], y[kRigidY], y[kRigidTiltX], y[kRigidTiltY], tilt, y[kRigidTiltRateX],
+                          y[kRigidTiltRateY], y[kRigidZ], y[kRigidOmega], residual};
+    for (std::size_t c = 0; c < rotor_rows.size(); ++c) rotor_rows[c].push_back(row[c]);
+  };
+  record(0.0, N_VGetArrayPointer(s.y_), N_VGetArrayPointer(s.q_));
+
+  const double residual_limit = EnergyResidualLimit(options);
+  long next_output = 1, steps_taken = 0, events = 0;
+  auto grid = [&](long n) { return options.duration - n * dt < 0.5 * dt ? options.duration : n * dt; };
+  double t = 0;
+  while (t < options.duration) {
+    if (stop != nullptr && stop->load(std::memory_order_relaxed)) {
+      result.status = SimulationStatus::kInterrupted;
+      result.message = "interrupted at t = " + std::to_string(t) + " s";
+      break;
+    }
+    if (steps_taken++ >= options.max_steps) {
+      result.status = SimulationStatus::kIntegratorFailure;
+      result.message = "step budget simulation.max_steps = " + std::to_string(options.max_steps) +
+                       " used up at t = " + std::to_string(t) + " s";
+      break;
+    }
+    const int flag = CVode(s.memory_, options.duration, s.y_, &t, CV_ONE_STEP);
+    if (flag < 0) {
+      std::ostringstream out;
+      out << "CVODES stopped at t = " << t << " s: " << CVodeGetReturnFlagName(flag);
+      if (data.error) {
+        try {
+          std::rethrow_exception(data.error);
+        } catch (const std::exception& e) {
+          out << ": " << e.what();
+        } catch (...) {
+          out << ": unknown exception in the right-hand side";
+        }
+      }
+      result.status = SimulationStatus::kIntegratorFailure;
+      result.message = out.str();
+      break;
+    }
+    bool audit_failed = false;
+    while (grid(next_output) <= t) {
+      const double tk = grid(next_output++);
+      CVodeGetDky(s.memory_, tk, 0, s.scratch_);
+      CVodeGetQuadDky(s.memory_, tk, 0, s.scratch_q_);
+      record(tk, N_VGetArrayPointer(s.scratch_), N_VGetArrayPointer(s.scratch_q_));
+      if (!(std::abs(residuals.back()) <= residual_limit)) {
+        std::ostringstream out;
+        out.precision(3);
+        out << "the energy audit's residual reached " << residuals.back() << " at t = " << tk
+            << " s, above simulation.max_energy_residual = " << residual_limit;
+        result.status = SimulationStatus::kIntegratorFailure;
+        result.message = out.str();
+        audit_failed = true;
+        break;
+      }
+      if (tk >= options.duration) break;
+    }
+    if (audit_failed) break;
+    const double* y = N_VGetArrayPointer(s.y_);
+    for (int k = 0; k < kPlanes; ++k) {
+      State plane_y;
+      model.PlaneState(k, y, plane_y.data());
+      peaks[static_cast<std::size_t>(k)].Update(model.plane(k), t, plane_y.data(), data.modes.plane[static_cast<std::size_t>(k)]);
+    }
+    if (flag == CV_ROOT_RETURN) {
+      int found[kRigidRootSize] = {0};
+      CVodeGetRootInfo(s.memory_, found);
+      bool mode_root = false;
+      for (int k = 0; k < kPlanes; ++k) {
+        State plane_y;
+        model.PlaneState(k, y, plane_y.data());
+        const int* plane_found = found + k * kRootSize;
+        mode_root = mode_root || plane_found[kRootRadialGap] != 0 || plane_found[kRootAxialGap] != 0 ||
+                    plane_found[kRootRadialClip] != 0 || plane_found[kRootAxialClip] != 0 ||
+                    plane_found[kRootDragLaw] != 0;
+        ContactModes& modes = data.modes.plane[static_cast<std::size_t>(k)];
+        modes = ModesAfterRoots(modes, plane_found, plane_y.data());
+        SimulationResult& plane = result.planes[static_cast<std::size_t>(k)];
+        if (plane_found[kRootAxialGap] > 0 && !std::isfinite(plane.metrics.first_axial_impact_s))
+          plane.metrics.first_axial_impact_s = t;
+      }
+      data.modes.plane[1].axial = false;
+      if (mode_root) {
+        ++events;
+        AddCounters(s.memory_, &result.solver);
+        double tq = t;
+        CVodeGetQuad(s.memory_, &tq, s.q_);
+        CVodeReInit(s.memory_, t, s.y_);
+        CVodeQuadReInit(s.memory_, s.q_);
+      }
+    }
+  }
+  double tq = t;
+  CVodeGetQuad(s.memory_, &tq, s.q_);
+  AddCounters(s.memory_, &result.solver);
+  result.end_time = rotor_rows[0].back();
+
+  for (int k = 0; k < kPlanes; ++k) {
+    SimulationResult& plane = result.planes[static_cast<std::size_t>(k)];
+    plane.status = result.status;
+    plane.message = result.message;
+    plane.end = DropEnd::kTimeLimit;
+    plane.end_description = result.ok() ? "time limit simulation.duration" : result.message;
+    plane.windows.push_back(TimeWindow{0.0, options.duration, "impact phase"});
+    const ModelParameters& parameters = k == 0 ? upper : lower;
+    CompleteDropMetrics(parameters, model.plane(k), options, peaks[static_cast<std::size_t>(k)],
+                        N_VGetArrayPointer(s.q_) + k * kDissipationSize, *recorders[static_cast<std::size_t>(k)], &plane);
+    // the audit is the whole rotor's, not a plane's
+    for (Channel& channel : plane.series.channels)
+      if (channel.name == "energy_residual" && channel.values.size() == residuals.size()) channel.values = residuals;
+    plane.metrics.energy_residual = result.energy_residual;
+    plane.metrics.solver = result.solver;
+  }
+  for (std::size_t c = 0; c < rotor_rows.size(); ++c)
+    result.rotor.channels.push_back(Channel{kRotorChannels[c][0], kRotorChannels[c][1], std::move(rotor_rows[c])});
+
+  // the whirl's shape over the settle window, from the journals at the two planes
+  const TimeSeries& su = result.planes[0].series;
+  const TimeSeries& sl = result.planes[1].series;
+  if (su.size() > 1 && su.size() == sl.size()) {
+    const std::vector<double>& time = su.Values("t");
+    const double start = time.back() - options.settle_fraction * (time.back() - time.front());
+    std::size_t first = 0;
+    while (first + 1 < time.size() && time[first] < start) ++first;
+    auto tail = [first](const std::vector<double>& v) { return std::vector<double>(v.begin() + static_cast<long>(first), v.end()); };
+    result.whirl_in_phase = WhirlInPhaseIndex(tail(su.Values("x")), tail(su.Values("y")), tail(sl.Values("x")),
+                                              tail(sl.Values("y")));
+    const bool touching = result.planes[0].metrics.radial_contact_fraction > 0 ||
+                          result.planes[1].metrics.radial_contact_fraction > 0;
+    result.whirl_shape = !touching || !std::isfinite(result.whirl_in_phase) ? WhirlShape::kNone
+                         : result.whirl_in_phase > 0.5                       ? WhirlShape::kCylindrical
+                         : result.whirl_in_phase < -0.5                      ? WhirlShape::kConical
+                                                                             : WhirlShape::kMixed;
+  }
+  result.solver.events = events;
+  result.solver.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  for (SimulationResult& plane : result.planes) plane.metrics.solver = result.solver;
+  return result;
+}
+
+}  // namespace tdb
