@@ -8,6 +8,7 @@ add_library(tdb_calibration STATIC
   features.cc
   fit_evaluation.cc
   fit_setup.cc
+  jacobian_check.cc
   measured_drop.cc
   nuisance.cc
   multistart.cc

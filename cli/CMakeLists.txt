@@ -34,6 +34,7 @@ configure_file(embedded_study.cc.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_study.c
 add_library(tdb_cli STATIC
   atomic_file.cc
   bench.cc
+  bench_jacobian.cc
   calibrate_run.cc
   calibrate_posterior_output.cc
   calibrate_section.cc
@@ -48,6 +49,7 @@ add_library(tdb_cli STATIC
   optimize_study.cc
   progress_bar.cc
   results_writer.cc
+  rigid_rotor_run.cc
   run_lock.cc
   run_study.cc
   study_loader.cc

@@ -18,6 +18,7 @@
 #include "cli/results_writer.h"
 #include "cli/sweep_store.h"
 #include "cli/version.h"
+#include "core/rigid_rotor_simulation.h"
 #include "core/simulation.h"
 #include "optim/gradient_probe.h"
 #include "study/optimize_problem.h"
@@ -85,6 +86,21 @@ Study DropBenchStudy(const std::string& path) {
 
 BenchRun RunBenchOnce(const Study& study) {
   const ModelParameters model = ResolveDerivedDefaults(study.parameters.model);
+  if (model.rotor.configuration == RotorConfiguration::kRigidRotor) {
+    // the rigid rotor on both TDBs (core/rigid_rotor_simulation.h); the upper bearing's metrics stand for the drop
+    const auto start = std::chrono::steady_clock::now();
+    const RigidRotorResult result = SimulateRigidRotor(model, study.parameters.options);
+    const auto stop = std::chrono::steady_clock::now();
+    BenchRun run;
+    run.ok = result.ok();
+    run.message = result.message;
+    run.wall_time_s = std::chrono::duration<double>(stop - start).count();
+    run.simulated_time_s = result.end_time;
+    run.end = result.ok() ? DropEndName(::tdb::DropEnd::kTimeLimit) : SimulationStatusName(result.status);
+    run.end_description = result.ok() ? "time limit" : result.message;
+    run.metrics = result.planes[0].metrics;
+    return run;
+  }
   const auto start = std::chrono::steady_clock::now();
   const SimulationResult result = Simulate(model, study.parameters.options);
   const auto stop = std::chrono::steady_clock::now();
@@ -97,6 +113,23 @@ BenchRun RunBenchOnce(const Study& study) {
   run.end_description = result.ok() ? result.end_description : result.message;
   run.metrics = result.metrics;
   return run;
+}
+
+Study SinglePlaneOf(const Study& study) {
+  Study single = study;
+  single.parameters.model.rotor.configuration = RotorConfiguration::kSinglePlane;
+  single.name = study.name + " as the single-plane model (its upper TDB alone)";
+  return single;
+}
+
+std::string RigidRotorBenchRatio(const std::vector<BenchRun>& rigid, const std::vector<BenchRun>& single) {
+  std::vector<double> a, b;
+  for (const BenchRun& r : rigid) a.push_back(r.wall_time_s / std::max(r.simulated_time_s, 1e-300));
+  for (const BenchRun& r : single) b.push_back(r.wall_time_s / std::max(r.simulated_time_s, 1e-300));
+  const double ratio = SpreadOf(a).median / SpreadOf(b).median;
+  return fmt::format("rigid rotor / single plane, median wall time per simulated second (same call, alternating): "
+                     "{:.2f}\n",
+                     ratio);
 }
 
 std::string BenchTable(const Study& study, const std::vector<BenchRun>& runs) {

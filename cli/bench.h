@@ -39,6 +39,12 @@ BenchRun RunBenchOnce(const Study& study);
 // The table of medians, minima and maxima over the runs.
 std::string BenchTable(const Study& study, const std::vector<BenchRun>& runs);
 
+// A rigid-rotor study (rotor.configuration = rigid_rotor) is timed beside itself as the single-plane model (its
+// upper TDB alone), alternating in the same call (issue 18: at most 2x): that study, and the ratio of the medians
+// of wall time per simulated second.
+Study SinglePlaneOf(const Study& study);
+std::string RigidRotorBenchRatio(const std::vector<BenchRun>& rigid, const std::vector<BenchRun>& single);
+
 // `tdb bench --waterfall`: a sweep study (the paper's waterfall, embedded) run as `tdb run` runs it, each time
 // into a fresh temporary folder so that every case is computed and every file written.
 struct WaterfallBenchRun {
@@ -115,6 +121,26 @@ Study GradientBenchStudy(const std::string& path);
 // Runs the measurement and returns its tables (one per scenario and metric: the variables against the steps, the
 // sensitivities' value and its relative difference to each step; the cost; the sensitivities' growth).
 std::string GradientBench(const Study& study, const GradientBenchSettings& settings);
+
+// `tdb bench --jacobian` (issue 17 item 3): at the initial values of a calibrate study (studies/
+// paper_calibration.yaml from the working folder, or FILE), the residual Jacobian from the forward sensitivities
+// against central differences at `steps` and their Richardson extrapolations, all at `tolerance`
+// (calibration/jacobian_check.h); then, at the study's own tolerance, the fit by each calibrate.jacobian method
+// (single start, no profiles, posterior or validation) `repeat` times, alternating, with the median wall times.
+struct JacobianBenchSettings {
+  std::vector<double> steps = {0.02, 0.01, 0.005, 0.0025};  // [fitted coordinate] descending
+  double tolerance = 1e-10;  // [-] of the Jacobian comparison
+  bool fits = true;          // time the fits
+  int repeat = 1;            // fits per method
+  int threads = 2;
+};
+
+// The calibrate study in `path` (empty: studies/paper_calibration.yaml); throws InputError for another kind or
+// when the default is not in the working folder.
+Study JacobianBenchStudy(const std::string& path);
+
+// Runs both measurements and returns their tables.
+std::string JacobianBench(const Study& study, const JacobianBenchSettings& settings);
 
 // A summary.json text with every "wall_time_s" set to null: what must not differ between two runs.
 std::string WithoutWallTimes(const std::string& summary_json);

@@ -503,8 +503,11 @@ std::string WriteStudy(const Study& study, Mode mode) {
     tables_after.emplace_back(last, &table);
   }
   std::vector<std::string_view> open;  // the sections of the previous key
+  const bool single_plane = values.model.rotor.configuration == RotorConfiguration::kSinglePlane;
   for (std::size_t index = 0; index < ModelKeys().size(); ++index) {
     const KeySpec& spec = ModelKeys()[index];
+    // the rigid rotor's keys mean nothing to a single-plane study (read back, they take their defaults)
+    if (single_plane && RigidRotorOnlyKey(spec.key)) continue;
     const std::vector<std::string_view> parts = Split(spec.key);
     std::size_t common = 0;
     while (common < open.size() && common + 1 < parts.size() && open[common] == parts[common]) ++common;

@@ -344,13 +344,20 @@ int Compare(const CompareArguments& arguments) {
 
 int Bench(const std::string& path, int repeat, double duration) {
   const Study study = BenchStudy(DropBenchStudy(path), duration);
-  std::vector<BenchRun> runs;
+  const bool rigid = study.parameters.model.rotor.configuration == RotorConfiguration::kRigidRotor;
+  const Study single = rigid ? SinglePlaneOf(study) : study;
+  std::vector<BenchRun> runs, single_runs;
   for (int i = 0; i < repeat; ++i) {
     runs.push_back(RunBenchOnce(study));
     std::cerr << "tdb bench: run " << i + 1 << "/" << repeat << ": " << runs.back().wall_time_s << " s"
               << (runs.back().ok ? "" : " (failed: " + runs.back().message + ")") << "\n";
+    if (!rigid) continue;
+    single_runs.push_back(RunBenchOnce(single));
+    std::cerr << "tdb bench: run " << i + 1 << "/" << repeat << " as the single-plane model: "
+              << single_runs.back().wall_time_s << " s" << (single_runs.back().ok ? "" : " (failed)") << "\n";
   }
   std::cout << BenchTable(study, runs);
+  if (rigid) std::cout << "\n" << BenchTable(single, single_runs) << "\n" << RigidRotorBenchRatio(runs, single_runs);
   for (const BenchRun& run : runs)
     if (!run.ok) return kExitRunFailed;
   return kExitOk;
@@ -597,15 +604,34 @@ int Main(int argc, char** argv) {
           ->excludes(bench_optimize_flag)
           ->excludes(bench_waterfall_flag)
           ->excludes(bench_rundown_flag);
-  bench->add_option("--steps", gradient.steps, "with --gradient: the central-difference steps [scaled box units]")
-      ->delimiter(',')
-      ->needs(bench_gradient_flag);
+  // issue 17 item 3: the calibration's sensitivity Jacobian against extrapolated differences, and the fit's cost
+  bool bench_jacobian = false, jacobian_no_fits = false;
+  JacobianBenchSettings jacobian;
+  CLI::Option* bench_jacobian_flag =
+      bench->add_flag("--jacobian", bench_jacobian,
+                      "at the initial values of a calibrate study (studies/paper_calibration.yaml, or --study FILE): "
+                      "the residual Jacobian from the forward sensitivities against Richardson-extrapolated central "
+                      "differences (--steps, --tolerance), then the fit's wall time by each calibrate.jacobian method")
+          ->excludes(bench_optimize_flag)
+          ->excludes(bench_waterfall_flag)
+          ->excludes(bench_rundown_flag)
+          ->excludes(bench_gradient_flag);
+  bench->add_flag("--no-fits", jacobian_no_fits, "with --jacobian: the Jacobian comparison only")
+      ->needs(bench_jacobian_flag);
+  std::vector<double> bench_steps;
+  CLI::Option* bench_steps_option =
+      bench->add_option("--steps", bench_steps,
+                        "with --gradient: the central-difference steps [scaled box units]; with --jacobian: "
+                        "descending steps in fitted coordinates (default 0.02,0.01,0.005,0.0025)")
+          ->delimiter(',');
   bench->add_option("--at", gradient.at, "with --gradient: the design in scaled box coordinates, e.g. 0.5,0.5,0.5,0.5")
       ->delimiter(',')
       ->needs(bench_gradient_flag);
-  bench->add_option("--tolerance", gradient_tolerance, "with --gradient: simulation.relative_tolerance")
-      ->check(Positive())
-      ->needs(bench_gradient_flag);
+  CLI::Option* bench_tolerance_option =
+      bench->add_option("--tolerance", gradient_tolerance,
+                        "with --gradient: simulation.relative_tolerance; with --jacobian: the comparison's (default "
+                        "1e-10)")
+          ->check(Positive());
   bench->add_flag("--no-jumps", gradient_no_jumps, "with --gradient: carry the sensitivities across events unchanged")
       ->needs(bench_gradient_flag);
   bench->add_flag("--no-sensitivity-error-control", gradient_no_error_control,
@@ -676,7 +702,22 @@ int Main(int argc, char** argv) {
     if (*bench && bench_waterfall)
       return BenchWaterfall(bench_study, bench->count("--repeat") > 0 ? bench_repeat : 3, bench_threads,
                             bench->count("--duration") > 0 ? &bench_duration : nullptr);
+    if (*bench && (bench_steps_option->count() > 0 || bench_tolerance_option->count() > 0) && !bench_gradient &&
+        !bench_jacobian) {
+      std::cerr << "tdb bench: --steps and --tolerance go with --gradient or --jacobian\n";
+      return kExitBadInput;
+    }
+    if (*bench && bench_jacobian) {
+      if (!bench_steps.empty()) jacobian.steps = bench_steps;
+      if (bench_tolerance_option->count() > 0) jacobian.tolerance = gradient_tolerance;
+      jacobian.fits = !jacobian_no_fits;
+      jacobian.repeat = bench->count("--repeat") > 0 ? bench_repeat : 1;
+      jacobian.threads = bench_threads;
+      std::cout << JacobianBench(JacobianBenchStudy(bench_study), jacobian);
+      return kExitOk;
+    }
     if (*bench && bench_gradient) {
+      if (!bench_steps.empty()) gradient.steps = bench_steps;
       if (bench->count("--tolerance") > 0) gradient.tolerance = gradient_tolerance;
       if (bench->count("--duration") > 0) gradient.duration = bench_duration;
       gradient.probe.jump_conditions = !gradient_no_jumps;

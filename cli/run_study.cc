@@ -8,6 +8,7 @@
 #include "cli/optimize_run.h"
 #include "cli/progress_bar.h"
 #include "cli/results_writer.h"
+#include "cli/rigid_rotor_run.h"
 #include "cli/sweep_store.h"
 #include "core/simulation.h"
 
@@ -17,6 +18,8 @@ namespace {
 namespace cal = tdb::calibration;
 
 RunOutcome RunSimulate(const Study& study, const std::filesystem::path& folder, const RunStudyOptions& options) {
+  if (study.parameters.model.rotor.configuration == RotorConfiguration::kRigidRotor)
+    return RunRigidRotorDrop(study, folder, options);
   if (options.progress) options.progress->Start("drop", "drop", 1);
   const SimulationResult result =
       Simulate(ResolveDerivedDefaults(study.parameters.model), study.parameters.options, options.stop);

@@ -903,6 +903,18 @@ Study Validate(const YAML::Node& yaml, std::string_view yaml_text, const std::st
   if (study.kind == StudyKind::kOptimize) study.optimize = ParseOptimizeSection(*collected.optimize, study.parameters);
   if (study.kind == StudyKind::kCalibrate)
     study.calibrate = ParseCalibrateSection(*collected.calibrate, source, study.parameters);
+  // the two-bearing rotor runs single drops so far (issue 18): a sweep, optimization or calibration of it would
+  // quietly be the single-plane model's
+  if (study.kind != StudyKind::kSimulate &&
+      study.parameters.model.rotor.configuration == RotorConfiguration::kRigidRotor) {
+    Location where;
+    where.source = source;
+    if (const Entry* entry = Decisive(collected, "rotor.configuration")) where = entry->where;
+    Fail(where, "rotor.configuration",
+         fmt::format("rigid_rotor runs in studies of kind simulate only, for now (this one is of kind '{}'); "
+                     "sweeps, optimizations and calibrations take the single-plane model",
+                     StudyKindName(study.kind)));
+  }
   return study;
 }
 

@@ -207,6 +207,27 @@ std::optional<ParameterProblem> FindProblem(const ModelParameters& p) {
   }
 
   TDB_REQUIRE(p.environment.gravity >= 0, "environment.gravity", ">= 0", p.environment.gravity, "m/s^2");
+
+  // the rigid rotor's geometry and its lower bearing (docs/MODEL.md §17)
+  if (r.configuration == RotorConfiguration::kRigidRotor) {
+    TDB_REQUIRE(r.transverse_inertia > 0 && std::isfinite(r.transverse_inertia), "rotor.transverse_inertia", "> 0",
+                r.transverse_inertia, "kg*m^2");
+    TDB_REQUIRE(std::isfinite(r.upper_tdb_height), "rotor.upper_tdb_height", "a finite height", r.upper_tdb_height,
+                "m");
+    TDB_REQUIRE(std::isfinite(r.lower_tdb_height) && r.lower_tdb_height < r.upper_tdb_height,
+                "rotor.lower_tdb_height", "below rotor.upper_tdb_height (" + Fmt(r.upper_tdb_height) + " m)",
+                r.lower_tdb_height, "m");
+    TDB_REQUIRE(r.couple_unbalance >= 0 && r.couple_unbalance < 0.1, "rotor.couple_unbalance",
+                "in [0, 0.1) rad (a small tilt of the principal axis)", r.couple_unbalance, "rad");
+    TDB_REQUIRE(std::isfinite(r.couple_unbalance_phase), "rotor.couple_unbalance_phase", "a finite angle",
+                r.couple_unbalance_phase, "rad");
+    ModelParameters lower = LowerBearingModel(p);
+    lower.rotor.configuration = RotorConfiguration::kSinglePlane;
+    if (std::optional<ParameterProblem> problem = FindProblem(lower)) {
+      if (problem->key.rfind("tdb.", 0) == 0) problem->key = "tdb.lower." + problem->key.substr(4);
+      return problem;
+    }
+  }
   return std::nullopt;
 }
 
@@ -270,6 +291,15 @@ std::optional<ParameterProblem> FindRunProblem(const ModelParameters& model, con
   if (o.until == RunUntil::kSpeed && o.end_speed && !(drop > *o.end_speed))
     return ParameterProblem{"simulation.end_speed", "must be below rotor.drop_speed (" + Fmt(drop / kRpm) +
                                                         " r/min), got " + Fmt(*o.end_speed / kRpm) + " r/min"};
+  // the rigid rotor's drop (core/rigid_rotor_simulation.h) is integrated in full to its duration, for now
+  if (model.rotor.configuration == RotorConfiguration::kRigidRotor && o.until != RunUntil::kDuration)
+    return ParameterProblem{"simulation.until",
+                            "rotor.configuration = rigid_rotor runs to simulation.duration (until: duration) only, "
+                            "for now"};
+  if (model.rotor.configuration == RotorConfiguration::kRigidRotor && o.integration == TimeIntegration::kMultiscale)
+    return ParameterProblem{"simulation.integration",
+                            "rotor.configuration = rigid_rotor is integrated in full (integration: full or auto) "
+                            "only, for now"};
   return std::nullopt;
 }
 
@@ -307,7 +337,10 @@ double Iso76F0(double gamma) {
   return kF0[i] + (position - i) * (kF0[i + 1] - kF0[i]);
 }
 
-ModelParameters ResolveDerivedDefaults(const ModelParameters& model) {
+namespace {
+
+// The derived defaults of one bearing plane's model (its tdb, the contact, the heat network's partitions).
+ModelParameters ResolvePlaneDefaults(const ModelParameters& model) {
   ModelParameters p = model;
   TdbParameters& t = p.tdb;
   const double r1 = EndFaceInnerRadius(t);
@@ -358,6 +391,20 @@ ModelParameters ResolveDerivedDefaults(const ModelParameters& model) {
     p.thermal.bearing_heat_to_balls = ball / (ball + race);
   }
   return p;
+}
+
+}  // namespace
+
+ModelParameters ResolveDerivedDefaults(const ModelParameters& model) {
+  ModelParameters p = ResolvePlaneDefaults(model);
+  p.lower_tdb = ResolvePlaneDefaults(LowerBearingModel(model)).tdb;
+  return p;
+}
+
+ModelParameters LowerBearingModel(const ModelParameters& model) {
+  ModelParameters lower = model;
+  lower.tdb = model.lower_tdb;
+  return lower;
 }
 
 }  // namespace tdb

@@ -17,11 +17,24 @@ namespace tdb {
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kRpm = 2.0 * kPi / 60.0;  // [rad/s] per r/min
 
+enum class RotorConfiguration { kSinglePlane, kRigidRotor };
+
 struct RotorParameters {
   double mass = 3000.0;                 // [kg] > 0; paper Table 1
   double polar_inertia = 130.0;         // [kg*m^2] > 0; paper Table 1
   double eccentricity = 0.02e-3;        // [m] >= 0; mass-centre offset, paper Table 1 (G6.3)
   double drop_speed = 3000.0 * kRpm;    // [rad/s] >= 0; spin when the magnetic bearings let go (paper §3 case 1)
+  // How the rotor moves (docs/MODEL.md §17): the paper's single plane (one TDB, no tilt), or a rigid rotor with
+  // tilt on an upper TDB (ModelParameters::tdb, axial and radial load) and a lower one (lower_tdb, radial only).
+  // The keys below are the rigid rotor's only.
+  RotorConfiguration configuration = RotorConfiguration::kSinglePlane;
+  // [kg*m^2] > 0; about a transverse axis through the mass centre. Default: an estimate for the paper's rotor
+  // (3000 kg, I_p 130 kg*m^2): a solid cylinder of the same mass and polar inertia (radius 0.29 m), 1.6 m long
+  double transverse_inertia = 700.0;
+  double upper_tdb_height = 0.7;   // [m] of the upper TDB plane above the mass centre; estimate (1.4 m apart)
+  double lower_tdb_height = -0.7;  // [m] < upper_tdb_height; of the lower TDB plane (below the centre: < 0); estimate
+  double couple_unbalance = 0.0;        // [rad] [0, 0.1); chi, tilt of the principal axis from the geometric axis
+  double couple_unbalance_phase = 0.0;  // [rad] its angle ahead of the static unbalance's (eccentricity)
 };
 
 // Ball set between inner and outer ring, linearized (docs/MODEL.md §4); the ball complement is not in the paper.
@@ -218,6 +231,10 @@ struct EnvironmentParameters {
 struct ModelParameters {
   RotorParameters rotor;
   TdbParameters tdb;
+  // the lower touchdown bearing of the rigid rotor (rotor.configuration = rigid_rotor): radial load only, with its
+  // own rings, ball set, support, drag and heat network; its axial clearance is never closed. The single-plane
+  // model ignores it. Default: the paper's rig, a pair of 71938AC like the upper one (paper §2.1).
+  TdbParameters lower_tdb;
   ContactParameters contact;
   MaterialsParameters materials;
   ThermalParameters thermal;
@@ -225,6 +242,10 @@ struct ModelParameters {
   BrakingParameters braking;
   EnvironmentParameters environment;
 };
+
+// The model of the lower bearing's plane: `model` with its tdb replaced by lower_tdb (the contact, materials and
+// heat network's settings shared).
+ModelParameters LowerBearingModel(const ModelParameters& model);
 
 // The braking torque magnitude [N*m] >= 0 at rotor speed |omega| (without the sign), and its derivative with
 // respect to |omega| (docs/MODEL.md §14).

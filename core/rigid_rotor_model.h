@@ -1,4 +1,4 @@
-// A rigid rotor with tilt on two touchdown bearings (issue 18; docs/MODEL.md §17): the paper's test rig (its §2,
+// A rigid rotor with tilt on two touchdown bearings (rotor.configuration = rigid_rotor; docs/MODEL.md §17): the paper's test rig (its §2,
 // Figure 1) with the upper TDB taking the axial and the radial load and the lower one the radial load only.
 //
 // The rotor (Friswell et al., Dynamics of Rotating Machines, ch. 3, small tilt angles): the geometric axis passes
@@ -32,17 +32,6 @@
 
 namespace tdb {
 
-// The rigid rotor's geometry and its couple unbalance.
-struct RigidRotorGeometry {
-  // [kg*m^2] > 0; about a transverse axis through the mass centre. Default: an estimate for the paper's rotor
-  // (3000 kg, I_p 130 kg*m^2): a solid cylinder of the same mass and polar inertia (radius 0.29 m), 1.6 m long
-  double transverse_inertia = 700.0;
-  double upper_tdb_height = 0.7;   // [m] of the upper TDB plane above the mass centre; estimate (1.4 m apart)
-  double lower_tdb_height = -0.7;  // [m] of the lower TDB plane (below the mass centre: negative); estimate
-  double couple_unbalance = 0.0;        // [rad] >= 0; chi, tilt of the principal axis from the geometric axis
-  double couple_unbalance_phase = 0.0;  // [rad] its angle ahead of the static unbalance's
-};
-
 // Rotor states; each bearing plane's states follow (kPlaneStateSize each, upper plane first).
 enum RigidRotorStateIndex : int {
   kRigidX, kRigidY, kRigidTiltX, kRigidTiltY, kRigidZ, kRigidTheta,  // [m] axis at the mass-centre height, [rad]
@@ -66,14 +55,14 @@ struct RigidContactModes {
 
 class RigidRotorModel {
  public:
-  // `upper` and `lower` must be resolved (ResolveDerivedDefaults) and valid: the models of the two bearing planes,
-  // each with its bearing (tdb), contact, materials and heat network; the rotor, the braking and the environment
-  // are the upper model's. `geometry` must be valid (FindProblem).
-  RigidRotorModel(const ModelParameters& upper, const ModelParameters& lower, const RigidRotorGeometry& geometry);
+  // `model` must be resolved (ResolveDerivedDefaults) and valid (FindProblem): the rotor with its geometry
+  // (rotor.transverse_inertia, the plane heights, the couple unbalance), the upper bearing (tdb) and the lower one
+  // (lower_tdb; LowerBearingModel), each plane with the shared contact, materials and heat-network settings.
+  explicit RigidRotorModel(const ModelParameters& model);
 
   const TouchdownModel& plane(int k) const { return planes_[static_cast<std::size_t>(k)]; }
-  const RigidRotorGeometry& geometry() const { return geometry_; }
-  double plane_height(int k) const { return k == 0 ? geometry_.upper_tdb_height : geometry_.lower_tdb_height; }
+  const RotorParameters& rotor() const { return rotor_; }
+  double plane_height(int k) const { return k == 0 ? rotor_.upper_tdb_height : rotor_.lower_tdb_height; }
 
   // Centred at rest on the axis, untilted, spinning at the drop speed; each plane's rings at their static rest
   // positions; temperatures at ambient.
@@ -86,6 +75,15 @@ class RigidRotorModel {
   // dy/dt; `forces` (kPlanes entries) may be null.
   void Derivatives(const double* y, const RigidContactModes& modes, double* ydot,
                    std::array<ForceEvaluation, kPlanes>* forces) const;
+
+  // df/dy, dense column-major (element (i, j) at jacobian[i + j * kRigidStateSize]): the planes' analytic
+  // Jacobians (TouchdownModel::Jacobian, with what they leave out) through the linear map of PlaneState, and the
+  // rotor's rows by the chain rule.
+  void Jacobian(const double* y, const RigidContactModes& modes, double* jacobian) const;
+
+  // The dissipation powers [W] of both planes (kPlanes * kDissipationSize, upper plane first; the braking's in
+  // the upper plane's entry), as Derivatives' forces give them, without the rates.
+  void Dissipation(const double* y, const RigidContactModes& modes, double* q) const;
 
   // g[kRigidRootSize]: each plane's root functions (TouchdownModel::RootFunctions), upper plane first; the lower
   // plane's axial ones constant.
@@ -105,11 +103,9 @@ class RigidRotorModel {
 
  private:
   std::array<TouchdownModel, kPlanes> planes_;
-  RigidRotorGeometry geometry_;
+  RotorParameters rotor_;
+  BrakingParameters braking_;
 };
-
-// The first problem of a geometry (key "model.rigid_rotor.<name>"), empty when valid.
-std::optional<ParameterProblem> FindProblem(const RigidRotorGeometry& geometry);
 
 }  // namespace tdb
 

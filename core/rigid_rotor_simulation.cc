@@ -12,23 +12,133 @@
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
+#include <sundials/sundials_linearsolver.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "core/cvodes_common.h"
 #include "core/drop_recorder.h"
 #include "core/drop_summary.h"
+#include "core/small_lu.h"
 
 namespace tdb {
 namespace {
 
 constexpr int kQuadratures = kPlanes * kDissipationSize;  // each plane's dissipated work, upper plane first
 
+// The Newton system of BDF, M = I - gamma J, solved through its structure as the single-plane drop's
+// (core/cvodes_common.h): with the positions q (the rotor's 6, each plane's 6 ring positions) whose rates are
+// states, q' = P v, eliminating dq leaves (I - gamma B - gamma^2 A P) dv = r_v + gamma A r_q over the 20 rates
+// (the rotor's 6, each plane's 7 with the ring spin), and the 10 temperatures their own block (the Jacobian leaves
+// out the weak couplings between heat and mechanics). Two LUs of 20 and 10 instead of the dense 48 x 48 (which
+// took 60 % of a drop's time).
+constexpr int kRigidPositions = 6 + kPlanes * 6;
+constexpr int kRigidRates = 6 + kPlanes * 7;
+constexpr int kRigidTemperatures = kPlanes * kThermalNodes;
+static_assert(kRigidPositions + kRigidRates + kRigidTemperatures == kRigidStateSize, "every state in one block");
+
+struct RigidStructure {
+  std::array<int, kRigidPositions> position{};     // state index of each position
+  std::array<int, kRigidPositions> rate_of{};      // index into the rates of its rate
+  std::array<int, kRigidRates> rate{};             // state index of each rate
+  std::array<int, kRigidTemperatures> temperature{};
+  RigidStructure() {
+    const int rotor_positions[] = {kRigidX, kRigidY, kRigidTiltX, kRigidTiltY, kRigidZ, kRigidTheta};
+    const int rotor_rates[] = {kRigidVx, kRigidVy, kRigidTiltRateX, kRigidTiltRateY, kRigidVz, kRigidOmega};
+    for (int i = 0; i < 6; ++i) position[i] = rotor_positions[i], rate[i] = rotor_rates[i], rate_of[i] = i;
+    for (int k = 0; k < kPlanes; ++k) {
+      const int block = kRigidRotorStates + k * kPlaneStateSize;  // kPlaneStates: 6 positions, 7 rates, 5 nodes
+      for (int j = 0; j < 6; ++j) {
+        position[6 + 6 * k + j] = block + j;
+        rate_of[6 + 6 * k + j] = 6 + 7 * k + (j <= 2 ? j : j + 1);  // the ring spin sits after the inner ring's
+      }
+      for (int j = 0; j < 7; ++j) rate[6 + 7 * k + j] = block + 6 + j;
+      for (int j = 0; j < kThermalNodes; ++j) temperature[kThermalNodes * k + j] = block + 13 + j;
+    }
+  }
+};
+
+struct RigidNewtonSystem {
+  RigidStructure structure;
+  Eigen::Matrix<double, kRigidStateSize, kRigidStateSize> jacobian;
+  SmallLu<kRigidRates> lu;
+  SmallLu<kRigidTemperatures> thermal_lu;
+  double gamma = 0;
+  long jacobian_evaluations = 0;
+
+  bool Factor(double new_gamma) {
+    const RigidStructure& st = structure;
+    Eigen::Matrix<double, kRigidRates, kRigidRates> reduced;
+    for (int i = 0; i < kRigidRates; ++i)
+      for (int j = 0; j < kRigidRates; ++j)
+        reduced(i, j) = (i == j ? 1.0 : 0.0) - new_gamma * jacobian(st.rate[i], st.rate[j]);
+    for (int i = 0; i < kRigidRates; ++i)
+      for (int p = 0; p < kRigidPositions; ++p)
+        reduced(i, st.rate_of[p]) -= new_gamma * new_gamma * jacobian(st.rate[i], st.position[p]);
+    Eigen::Matrix<double, kRigidTemperatures, kRigidTemperatures> thermal;
+    for (int i = 0; i < kRigidTemperatures; ++i)
+      for (int j = 0; j < kRigidTemperatures; ++j)
+        thermal(i, j) = (i == j ? 1.0 : 0.0) - new_gamma * jacobian(st.temperature[i], st.temperature[j]);
+    gamma = new_gamma;
+    return lu.Compute(reduced) && thermal_lu.Compute(thermal);
+  }
+
+  void Solve(const double* rhs, double* out) const {
+    const RigidStructure& st = structure;
+    std::array<double, kRigidRates> dv;
+    for (int i = 0; i < kRigidRates; ++i) {
+      double sum = 0;
+      for (int p = 0; p < kRigidPositions; ++p) sum += jacobian(st.rate[i], st.position[p]) * rhs[st.position[p]];
+      dv[i] = rhs[st.rate[i]] + gamma * sum;
+    }
+    lu.SolveInPlace(dv.data());
+    for (int p = 0; p < kRigidPositions; ++p) out[st.position[p]] = rhs[st.position[p]] + gamma * dv[st.rate_of[p]];
+    for (int i = 0; i < kRigidRates; ++i) out[st.rate[i]] = dv[i];
+    std::array<double, kRigidTemperatures> dt;
+    for (int i = 0; i < kRigidTemperatures; ++i) dt[i] = rhs[st.temperature[i]];
+    thermal_lu.SolveInPlace(dt.data());
+    for (int i = 0; i < kRigidTemperatures; ++i) out[st.temperature[i]] = dt[i];
+  }
+};
+
+SUNLinearSolver_Type RigidSolverType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+SUNLinearSolver_ID RigidSolverId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+int RigidSolverSetup(SUNLinearSolver, SUNMatrix) { return SUNLS_SUCCESS; }
+int RigidSolverSolve(SUNLinearSolver solver, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
+  static_cast<const RigidNewtonSystem*>(solver->content)->Solve(N_VGetArrayPointer(b), N_VGetArrayPointer(x));
+  return SUNLS_SUCCESS;
+}
+int RigidSolverFree(SUNLinearSolver solver) {
+  solver->content = nullptr;  // the system belongs to the caller
+  SUNLinSolFreeEmpty(solver);
+  return SUNLS_SUCCESS;
+}
+
 struct RigidCallbackData {
   const RigidRotorModel* model = nullptr;
   RigidContactModes modes;
+  RigidNewtonSystem newton;
   std::exception_ptr error;
 };
+
+// CVODES asks for the Newton matrix: evaluate J unless it may be reused (jok), then factor the reduced system.
+int RigidLinearSystem(sunrealtype /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix /*unused*/, sunbooleantype jok,
+                      sunbooleantype* jcur, sunrealtype gamma, void* user_data, N_Vector, N_Vector, N_Vector) {
+  auto* data = static_cast<RigidCallbackData*>(user_data);
+  try {
+    RigidNewtonSystem& n = data->newton;
+    if (!jok) {
+      data->model->Jacobian(N_VGetArrayPointer(y), data->modes, n.jacobian.data());
+      ++n.jacobian_evaluations;
+      *jcur = SUNTRUE;
+    } else {
+      *jcur = SUNFALSE;
+    }
+    return n.Factor(gamma) ? 0 : 1;  // singular: recoverable, CVODES retries with a smaller step
+  } catch (...) {
+    data->error = std::current_exception();
+    return -1;
+  }
+}
 
 int RigidRightHandSide(sunrealtype /*t*/, N_Vector y, N_Vector ydot, void* user_data) {
   auto* data = static_cast<RigidCallbackData*>(user_data);
@@ -47,12 +157,7 @@ int RigidRightHandSide(sunrealtype /*t*/, N_Vector y, N_Vector ydot, void* user_
 int RigidDissipationRates(sunrealtype /*t*/, N_Vector y, N_Vector q_dot, void* user_data) {
   auto* data = static_cast<RigidCallbackData*>(user_data);
   try {
-    std::array<ForceEvaluation, kPlanes> forces;
-    RigidState unused;
-    data->model->Derivatives(N_VGetArrayPointer(y), data->modes, unused.data(), &forces);
-    double* q = N_VGetArrayPointer(q_dot);
-    for (int k = 0; k < kPlanes; ++k)
-      for (int m = 0; m < kDissipationSize; ++m) q[k * kDissipationSize + m] = forces[static_cast<std::size_t>(k)].dissipation[m];
+    data->model->Dissipation(N_VGetArrayPointer(y), data->modes, N_VGetArrayPointer(q_dot));
     return 0;
   } catch (...) {
     data->error = std::current_exception();
@@ -138,19 +243,15 @@ double WhirlInPhaseIndex(const std::vector<double>& xu, const std::vector<double
   return upper > 0 && lower > 0 ? cross.real() / std::sqrt(upper * lower) : kNotApplicable;
 }
 
-RigidRotorResult SimulateRigidRotor(const ModelParameters& upper_unresolved, const ModelParameters& lower_unresolved,
-                                    const RigidRotorGeometry& geometry, const SimulationOptions& options,
+RigidRotorResult SimulateRigidRotor(const ModelParameters& unresolved, const SimulationOptions& options,
                                     const std::optional<RigidState>& initial, const std::atomic<bool>* stop) {
   const auto wall_start = std::chrono::steady_clock::now();
   RigidRotorResult result;
-  const ModelParameters upper = ResolveDerivedDefaults(upper_unresolved);
-  const ModelParameters lower = ResolveDerivedDefaults(lower_unresolved);
-  std::optional<ParameterProblem> problem = FindProblem(upper);
-  if (!problem) {
-    problem = FindProblem(lower);
-    if (problem) problem->key = "lower bearing: " + problem->key;
-  }
-  if (!problem) problem = FindProblem(geometry);
+  ModelParameters resolved = ResolveDerivedDefaults(unresolved);
+  resolved.rotor.configuration = RotorConfiguration::kRigidRotor;  // its checks apply
+  const ModelParameters& upper = resolved;
+  const ModelParameters lower = LowerBearingModel(resolved);
+  std::optional<ParameterProblem> problem = FindProblem(resolved);
   if (!problem) problem = FindProblem(options);
   if (!problem && options.until != RunUntil::kDuration)
     problem = ParameterProblem{"simulation.until", "the rigid rotor runs to simulation.duration only (for now)"};
@@ -162,7 +263,7 @@ RigidRotorResult SimulateRigidRotor(const ModelParameters& upper_unresolved, con
     return result;
   }
 
-  const RigidRotorModel model(upper, lower, geometry);
+  const RigidRotorModel model(resolved);
   RigidCallbackData data;
   data.model = &model;
   const RigidState y0 = initial ? *initial : model.InitialState();
@@ -202,9 +303,18 @@ RigidRotorResult SimulateRigidRotor(const ModelParameters& upper_unresolved, con
   check(CVodeInit(s.memory_, RigidRightHandSide, 0.0, s.y_), "CVodeInit");
   check(CVodeSetUserData(s.memory_, &data), "CVodeSetUserData");
   check(CVodeSVtolerances(s.memory_, rtol, s.atol_), "CVodeSVtolerances");
-  s.matrix_ = SUNDenseMatrix(kRigidStateSize, kRigidStateSize, s.context_);
-  s.solver_ = SUNLinSol_Dense(s.y_, s.matrix_, s.context_);
+  s.matrix_ = SUNDenseMatrix(kRigidStateSize, kRigidStateSize, s.context_);  // unused; CVODES wants one
+  s.solver_ = SUNLinSolNewEmpty(s.context_);
+  if (s.solver_) {
+    s.solver_->content = &data.newton;
+    s.solver_->ops->gettype = RigidSolverType;
+    s.solver_->ops->getid = RigidSolverId;
+    s.solver_->ops->setup = RigidSolverSetup;
+    s.solver_->ops->solve = RigidSolverSolve;
+    s.solver_->ops->free = RigidSolverFree;
+  }
   check(CVodeSetLinearSolver(s.memory_, s.solver_, s.matrix_), "CVodeSetLinearSolver");
+  check(CVodeSetLinSysFn(s.memory_, RigidLinearSystem), "CVodeSetLinSysFn");
   SetDropIntegratorOptions(s.memory_, options, check);
   check(CVodeRootInit(s.memory_, kRigidRootSize, RigidRoots), "CVodeRootInit");
   check(CVodeQuadInit(s.memory_, RigidDissipationRates, s.q_), "CVodeQuadInit");
@@ -365,6 +475,7 @@ RigidRotorResult SimulateRigidRotor(const ModelParameters& upper_unresolved, con
                                                                              : WhirlShape::kMixed;
   }
   result.solver.events = events;
+  result.solver.jacobian_evaluations = data.newton.jacobian_evaluations;
   result.solver.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   for (SimulationResult& plane : result.planes) plane.metrics.solver = result.solver;
   return result;

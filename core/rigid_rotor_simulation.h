@@ -5,7 +5,8 @@
 // single-plane metric (forces, stresses, capacity, excursion, whirl, temperatures) of that bearing.
 //
 // For now: the full integration of a drop to simulation.duration (no multiscale speed-up, no run-down end
-// conditions; those options are refused), the Newton matrix by CVODES' difference quotients.
+// conditions; those options are refused), the Newton matrix from the analytic Jacobian,
+// solved through its structure as the single-plane drop's.
 #ifndef TDB_CORE_RIGID_ROTOR_SIMULATION_H_
 #define TDB_CORE_RIGID_ROTOR_SIMULATION_H_
 
@@ -52,11 +53,10 @@ struct RigidRotorResult {
   bool ok() const { return status == SimulationStatus::kOk; }
 };
 
-// `upper` and `lower`: the models of the two bearing planes (unresolved: their derived defaults are resolved
-// here; the rotor, braking and environment are the upper one's); `initial`: the state at release (empty:
-// RigidRotorModel::InitialState). `stop` as in Simulate.
-RigidRotorResult SimulateRigidRotor(const ModelParameters& upper, const ModelParameters& lower,
-                                    const RigidRotorGeometry& geometry, const SimulationOptions& options,
+// `model`: the rotor with its two bearings (RigidRotorModel; unresolved: the derived defaults are resolved here;
+// its rotor.configuration is not read); `initial`: the state at release (empty: RigidRotorModel::InitialState).
+// `stop` as in Simulate.
+RigidRotorResult SimulateRigidRotor(const ModelParameters& model, const SimulationOptions& options,
                                     const std::optional<RigidState>& initial = std::nullopt,
                                     const std::atomic<bool>* stop = nullptr);
 

@@ -541,12 +541,34 @@ KindReport SimulateReport(const std::filesystem::path& folder, const Study& stud
   body += checks.empty() ? std::string("<p>No verdicts: the run wrote none (it did not finish, or an earlier tdb "
                                        "wrote this folder: run it again).</p>\n")
                          : ChecksHtml(checks);
-  if (!metrics.empty()) body += "<h2>Headline results</h2>\n" + HeadlineHtml(metrics);
+  // the rigid rotor (rotor.configuration = rigid_rotor): each bearing's headline results and the rotor's tilt; the
+  // plots are the upper TDB's plane (timeseries.csv)
+  const Json bearings = summary.value("bearings", Json::object());
+  const Json rotor = summary.value("rotor", Json::object());
+  if (bearings.is_object() && !bearings.empty()) {
+    if (rotor.is_object() && !rotor.empty()) {
+      const Json tilt = rotor.value("max_tilt_rad", Json());
+      const Json phase = rotor.value("whirl_in_phase_index", Json());
+      body += fmt::format("<h2>The rotor</h2>\n<p>A rigid rotor with tilt on two TDBs. Largest tilt of its axis: {}; "
+                          "settled whirl shape: <b>{}</b> (in-phase index of the two planes' orbits {}: +1 "
+                          "cylindrical, &minus;1 conical).</p>\n",
+                          tilt.is_number() ? fmt::format("{:.3g} mrad", tilt.get<double>() * 1e3) : "n/a",
+                          Escape(rotor.value("whirl_shape", std::string("n/a"))),
+                          phase.is_number() ? fmt::format("{:.2f}", phase.get<double>()) : "n/a");
+    }
+    for (const char* name : {"upper", "lower"}) {
+      const Json bearing = bearings.value(name, Json::object());
+      const Json m = bearing.is_object() ? bearing.value("metrics", Json::object()) : Json::object();
+      if (!m.empty()) body += fmt::format("<h2>Headline results: {} TDB</h2>\n", name) + HeadlineHtml(m);
+    }
+  } else if (!metrics.empty()) {
+    body += "<h2>Headline results</h2>\n" + HeadlineHtml(metrics);
+  }
   if (series_text && !long_drop) {
     const std::vector<std::string> svgs = DropPlots(series, study);
     report.plots = static_cast<int>(svgs.size());
-    body += "<h2>Drop history (the paper's Figures 5 and 6, then excursion and bearing capacity)</h2>\n" +
-            PlotsHtml(svgs);
+    body += std::string("<h2>Drop history") + (bearings.empty() ? "" : " at the upper TDB's plane") +
+            " (the paper's Figures 5 and 6, then excursion and bearing capacity)</h2>\n" + PlotsHtml(svgs);
   }
   if (series_text && long_drop) {
     const std::vector<std::string> whole = WholeDropPlots(series, study, drop);

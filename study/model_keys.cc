@@ -204,6 +204,36 @@ void SetUsualSpans(std::vector<KeySpec>* keys) {
        "grease and oil limits from 50 degC (mineral grease, long life) to 300 degC (PFPE)");
 }
 
+// The lower TDB of the rigid rotor (ModelParameters::lower_tdb): every tdb.* key again as tdb.lower.*, right after
+// the tdb section (so that a study writes it as tdb: lower:), reading and writing lower_tdb through the tdb key's
+// own accessor with the two bearings exchanged.
+void AddLowerBearingKeys(std::vector<KeySpec>* keys) {
+  std::vector<KeySpec> lower;
+  std::size_t last_tdb = 0;
+  for (std::size_t i = 0; i < keys->size(); ++i) {
+    const KeySpec& spec = (*keys)[i];
+    if (spec.key.rfind("tdb.", 0) != 0) continue;
+    last_tdb = i;
+    KeySpec clone = spec;
+    clone.key = "tdb.lower." + spec.key.substr(4);
+    clone.meaning = "rigid_rotor, the lower TDB: " + spec.meaning;
+    for (std::string& related : clone.related)
+      if (related.rfind("tdb.", 0) == 0) related = "tdb.lower." + related.substr(4);
+    clone.get = [get = spec.get](const StudyParameters& p) {
+      StudyParameters exchanged = p;
+      std::swap(exchanged.model.tdb, exchanged.model.lower_tdb);
+      return get(exchanged);
+    };
+    clone.set = [set = spec.set](StudyParameters& p, KeyValue value) {
+      std::swap(p.model.tdb, p.model.lower_tdb);
+      set(p, value);
+      std::swap(p.model.tdb, p.model.lower_tdb);
+    };
+    lower.push_back(std::move(clone));
+  }
+  keys->insert(keys->begin() + static_cast<long>(last_tdb) + 1, lower.begin(), lower.end());
+}
+
 std::vector<KeySpec> BuildModelKeys() {
   using D = Dimension;
   using T = TdbParameters;
@@ -225,6 +255,31 @@ std::vector<KeySpec> BuildModelKeys() {
   k.push_back(Key("rotor.drop_speed", Field(&P::model, &M::rotor, &RotorParameters::drop_speed),
                   D::kAngularSpeed, AtLeast(0),
                   "rotor spin when the magnetic bearings let go; paper §3 case 1 (3000 r/min)"));
+
+  // the rigid rotor with tilt on two TDB planes (docs/MODEL.md §17)
+  using R = RotorParameters;
+  k.push_back(Choice("rotor.configuration", Field(&P::model, &M::rotor, &R::configuration),
+                     {"single_plane", "rigid_rotor"},
+                     "how the rotor moves: single_plane (the paper's model: one TDB, no tilt) or rigid_rotor (tilt "
+                     "on the upper TDB, tdb.*, with axial and radial load, and the lower one, tdb.lower.*, radial "
+                     "only)"));
+  k.push_back(Key("rotor.transverse_inertia", Field(&P::model, &M::rotor, &R::transverse_inertia), D::kInertia,
+                  Above(0),
+                  "rigid_rotor: moment of inertia about a transverse axis through the mass centre; estimate for the "
+                  "paper's rotor: a solid cylinder of its mass and polar inertia, 1.6 m long"));
+  k.push_back(Key("rotor.upper_tdb_height", Field(&P::model, &M::rotor, &R::upper_tdb_height), D::kLength,
+                  Anything(), "rigid_rotor: height of the upper TDB plane above the mass centre; estimate"));
+  k.push_back(WithRelated(Key("rotor.lower_tdb_height", Field(&P::model, &M::rotor, &R::lower_tdb_height), D::kLength,
+                              Anything(),
+                              "rigid_rotor: height of the lower TDB plane above the mass centre (below it: "
+                              "negative), below rotor.upper_tdb_height; estimate"),
+                          {"rotor.upper_tdb_height"}));
+  k.push_back(Key("rotor.couple_unbalance", Field(&P::model, &M::rotor, &R::couple_unbalance), D::kAngle,
+                  Between(0, false, 0.1, true),
+                  "rigid_rotor: tilt of the principal axis from the geometric axis (couple unbalance); its moment "
+                  "(I_p - I_t) chi Omega^2 rotates with the rotor"));
+  k.push_back(Key("rotor.couple_unbalance_phase", Field(&P::model, &M::rotor, &R::couple_unbalance_phase),
+                  D::kAngle, Anything(), "rigid_rotor: angle of the couple unbalance ahead of the static one's"));
 
   // touchdown bearing geometry and rings
   k.push_back(Key("tdb.bore_diameter", Field(&P::model, &M::tdb, &T::bore_diameter), D::kLength, Above(0),
@@ -569,6 +624,7 @@ std::vector<KeySpec> BuildModelKeys() {
                                   "duration / 5000 (a 400 s drop: 0.08 s rows)"),
                           {"simulation.output_interval", "simulation.duration"}));
   SetUsualSpans(&k);
+  AddLowerBearingKeys(&k);
   return k;
 }
 
@@ -640,6 +696,14 @@ const KeySpec* FindKey(std::string_view key) {
   for (const KeySpec& spec : ModelKeys())
     if (spec.key == key) return &spec;
   return nullptr;
+}
+
+bool RigidRotorOnlyKey(std::string_view key) {
+  if (key.rfind("tdb.lower.", 0) == 0) return true;
+  for (std::string_view rotor : {"rotor.transverse_inertia", "rotor.upper_tdb_height", "rotor.lower_tdb_height",
+                                 "rotor.couple_unbalance", "rotor.couple_unbalance_phase"})
+    if (key == rotor) return true;
+  return false;
 }
 
 std::string FormatNumber(double value) { return fmt::format("{}", value); }
@@ -730,8 +794,11 @@ std::string FormatTable(const TableKeySpec& spec, const TableRows& rows, bool re
 }
 
 bool SameParameters(const StudyParameters& a, const StudyParameters& b) {
+  // two single-plane models are the same when the keys that model reads agree (the lower TDB's do not count)
+  const bool single_plane = a.model.rotor.configuration == RotorConfiguration::kSinglePlane &&
+                            b.model.rotor.configuration == RotorConfiguration::kSinglePlane;
   for (const KeySpec& spec : ModelKeys())
-    if (spec.get(a) != spec.get(b)) return false;
+    if (!(single_plane && RigidRotorOnlyKey(spec.key)) && spec.get(a) != spec.get(b)) return false;
   for (const TableKeySpec& spec : TableKeys())
     if (spec.get(a) != spec.get(b)) return false;
   return true;

@@ -80,6 +80,11 @@ const std::vector<KeySpec>& ModelKeys();
 // The entry for a dotted key, or nullptr.
 const KeySpec* FindKey(std::string_view key);
 
+// Whether a key is read by the rigid rotor only (rotor.configuration = rigid_rotor): the lower TDB's tdb.lower.*
+// and the rotor's geometry (transverse inertia, plane heights, couple unbalance). A single-plane study's written
+// forms leave them out.
+bool RigidRotorOnlyKey(std::string_view key);
+
 // A value of `key` as a person reads it: in its engineering unit ("0.15 mm", "3000 rpm"), else with its SI unit
 // to 4 significant digits ("6.4e+07 N/m"); "n/a" when not finite.
 std::string ReadableKeyValue(std::string_view key, double si);
@@ -144,7 +149,8 @@ std::optional<TableRowProblem> FindTableProblem(const TableKeySpec& spec, const 
 // when empty.
 std::string FormatTable(const TableKeySpec& spec, const TableRows& rows, bool readable = false);
 
-// Whether two parameter sets agree on every registered key, table keys included (the structs have no operator==).
+// Whether two parameter sets agree on every registered key, table keys included (the structs have no operator==);
+// of two single-plane sets, the rigid rotor's keys (RigidRotorOnlyKey) are not compared.
 bool SameParameters(const StudyParameters& a, const StudyParameters& b);
 
 }  // namespace tdb::study

@@ -315,7 +315,8 @@ bool TakeGivenLimit(Verdict* v, const std::string& key, const std::optional<doub
 
 // The rotor's largest excursion from the housing axis against a radial gap around it (docs/MODEL.md §13).
 Verdict ExcursionVerdict(const std::string& name, const std::string& title, const std::string& key,
-                         const std::optional<double>& gap, const DropMetrics& m, const DropEnd& end) {
+                         const std::optional<double>& gap, const DropMetrics& m, const DropEnd& end,
+                         const std::string& where) {
   Verdict v;
   v.name = name;
   v.title = title;
@@ -328,11 +329,10 @@ Verdict ExcursionVerdict(const std::string& name, const std::string& title, cons
   // touching is closing: the gap must stay open
   if (std::isfinite(v.value) && v.value >= v.limit) {
     v.state = VerdictState::kFail;
-    v.reason = "the rotor closes the gap: it touches the stator there (largest distance of the journal centre "
-               "from the housing axis; the single-plane model has no tilt)";
+    v.reason = "the rotor closes the gap: it touches the stator there (" + where + ")";
     return v;
   }
-  JudgePeak(&v, end, "largest distance of the journal centre from the housing axis (no tilt: the same at every plane)");
+  JudgePeak(&v, end, where);
   return v;
 }
 
@@ -506,14 +506,19 @@ std::vector<Verdict> JudgeDrop(const ModelParameters& unresolved, const DropMetr
                                    RacewayPressureVerdict(model, m, e)};
   // the air gap is judged or says it is missing (every magnetic-bearing machine has one); seals and other
   // stators only where the study gives them
+  const std::string where =
+      model.rotor.configuration == RotorConfiguration::kRigidRotor
+          ? "largest distance of the journal centre at this TDB's plane from the housing axis: the rigid rotor "
+            "tilts, so at the magnetic bearings' and seals' planes it differs (their heights are not modelled yet)"
+          : "largest distance of the journal centre from the housing axis (no tilt: the same at every plane)";
   verdicts.push_back(ExcursionVerdict("excursion_air_gap", "excursion against the magnetic-bearing air gap",
-                                      "gaps.magnetic_bearing_air_gap", model.gaps.magnetic_bearing_air_gap, m, e));
+                                      "gaps.magnetic_bearing_air_gap", model.gaps.magnetic_bearing_air_gap, m, e, where));
   if (model.gaps.seal_clearance)
     verdicts.push_back(ExcursionVerdict("excursion_seal", "excursion against the seal clearance",
-                                        "gaps.seal_clearance", model.gaps.seal_clearance, m, e));
+                                        "gaps.seal_clearance", model.gaps.seal_clearance, m, e, where));
   if (model.gaps.stator_clearance)
     verdicts.push_back(ExcursionVerdict("excursion_stator", "excursion against the stator clearance",
-                                        "gaps.stator_clearance", model.gaps.stator_clearance, m, e));
+                                        "gaps.stator_clearance", model.gaps.stator_clearance, m, e, where));
   verdicts.push_back(RubVerdict("end_face_pv", "end-face pV while rubbing", m.peak_end_face_pv_Pa_m_s,
                                 "materials.max_end_face_pv", model.materials.max_end_face_pv, "MPa*m/s", 1e6, e));
   verdicts.push_back(RubVerdict("end_face_power_density", "end-face friction power density",

@@ -15,6 +15,7 @@
 
 #include "calibration/fit_evaluation.h"
 #include "calibration/fit_setup.h"
+#include "calibration/jacobian_check.h"
 #include "calibration_test_support.h"
 
 namespace tdb::calibration {
@@ -60,30 +61,37 @@ double ColumnError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& reference, E
   return (a.col(j) - reference.col(j)).norm() / reference.col(j).norm();
 }
 
+// through the comparison `tdb bench --jacobian` prints (calibration/jacobian_check.h)
 TEST(SensitivityJacobian, AgreesWithExtrapolatedCentralDifferences) {
   const CalibrationProblem problem = ShortBounce();
   CalibrationOptions options;
   options.relative_tolerance = 1e-10;
   options.threads = 2;
-  const Eigen::MatrixXd exact = Jacobian(problem, options, JacobianMethod::kSensitivities);
-  // Richardson: D(h) = D + c h^2 + O(h^4), so (4 D(h/2) - D(h)) / 3 = D + O(h^4)
-  const Eigen::MatrixXd d1 = Jacobian(problem, options, JacobianMethod::kCentralDifferences, 0.02);
-  const Eigen::MatrixXd d2 = Jacobian(problem, options, JacobianMethod::kCentralDifferences, 0.01);
-  const Eigen::MatrixXd d3 = Jacobian(problem, options, JacobianMethod::kCentralDifferences, 0.005);
-  const Eigen::MatrixXd coarse = (4 * d2 - d1) / 3, fine = (4 * d3 - d2) / 3;
-  const Eigen::MatrixXd fit_step = Jacobian(problem, options, JacobianMethod::kCentralDifferences, 0.05);
-  ASSERT_EQ(exact.rows(), coarse.rows());
-  ASSERT_EQ(exact.cols(), 3);
-  for (Eigen::Index j = 0; j < exact.cols(); ++j) {
-    const double error = std::min(ColumnError(exact, coarse, j), ColumnError(exact, fine, j));
-    const double at_fit_step = ColumnError(fit_step, exact, j);
-    std::cout << problem.parameters[j].name << ": sensitivities against the extrapolations "
-              << ColumnError(exact, coarse, j) << ", " << ColumnError(exact, fine, j)
-              << "; central differences at the fit's step 0.05 " << at_fit_step << "\n";
-    EXPECT_LT(error, 1e-4) << problem.parameters[j].name;
+  // the fit's step 0.05 first, then the ladder of the extrapolations
+  const JacobianAgreement a = CompareSensitivityJacobian(problem, options, {0.05, 0.02, 0.01, 0.005});
+  ASSERT_EQ(a.columns.size(), 3u);
+  EXPECT_EQ(a.drops_by_sensitivities, 1u);
+  for (const JacobianColumnAgreement& c : a.columns) {
+    std::cout << c.parameter << ": sensitivities against the extrapolations";
+    for (double e : c.extrapolated) std::cout << " " << e;
+    std::cout << ", twice " << c.twice_extrapolated << "; at rtol / 10 " << c.tighter_tolerance
+              << "; central differences at the fit's step 0.05 " << c.differences[0] << "\n";
+    EXPECT_LT(c.Best(), 1e-4) << c.parameter;
+    // the sensitivities are converged in the tolerance
+    EXPECT_LT(c.tighter_tolerance, 1e-4) << c.parameter;
     // the fit's step leaves a truncation error the sensitivities do not have
-    EXPECT_GT(at_fit_step, 5 * error) << problem.parameters[j].name;
+    EXPECT_GT(c.differences[0], 5 * c.Best()) << c.parameter;
+    // and so does every residual term that carries a tenth of the column (the drop's z and axial force)
+    ASSERT_EQ(c.by_term.size(), 2u);
+    for (const JacobianColumnAgreement::Term& term : c.by_term) {
+      std::cout << "  " << term.name << ": " << term.error << " (share " << term.share << ")\n";
+      if (term.share >= 0.1) {
+        EXPECT_LT(term.error, 1e-3) << c.parameter << " " << term.name;
+      }
+    }
   }
+  EXPECT_THROW(CompareSensitivityJacobian(problem, options, {0.01, 0.02}), std::invalid_argument);
+  EXPECT_THROW(CompareSensitivityJacobian(problem, options, {0.01}), std::invalid_argument);
 }
 
 // sensitivities_at_estimate: the iterations' Jacobians by differences, the estimate's by the sensitivities

@@ -95,7 +95,8 @@ TEST(StudyLoaderErrors, MalformedYaml) {
 TEST(StudyLoaderErrors, UnknownKey) {
   EXPECT_EQ(ErrorOf("rotor:\n  mass: 1\n  colour: red\n"),
             "s.yaml:3:3: rotor.colour: unknown key; the keys of 'rotor' are: mass, polar_inertia, eccentricity, "
-            "drop_speed (`tdb init` writes every key with its meaning)");
+            "drop_speed, configuration, transverse_inertia, upper_tdb_height, lower_tdb_height, couple_unbalance, "
+            "couple_unbalance_phase (`tdb init` writes every key with its meaning)");
   EXPECT_EQ(ErrorOf("foo: 1\n"),
             "s.yaml:1:1: foo: unknown section; a study has: study, rotor, tdb, contact, materials, thermal, "
             "gaps, braking, environment, simulation, sweep, optimize, calibrate");
@@ -161,7 +162,8 @@ TEST(StudyLoaderErrors, WrongType) {
   EXPECT_EQ(ErrorOf("tdb:\n  balls:\n    count: 4.5\n"), "s.yaml:3:12: tdb.balls.count: must be an integer, got 4.5");
   EXPECT_EQ(ErrorOf("rotor: 3\n"),
             "s.yaml:1:8: rotor: is a section: expected its keys beneath it (mass, polar_inertia, eccentricity, "
-            "drop_speed), got '3'");
+            "drop_speed, configuration, transverse_inertia, upper_tdb_height, lower_tdb_height, couple_unbalance, "
+            "couple_unbalance_phase), got '3'");
   EXPECT_EQ(ErrorOf("rotor:\n  mass:\n"),
             "s.yaml:2:3: rotor.mass: expected a number in kg or a string '<number> <unit>' (kg, g); got nothing");
   EXPECT_EQ(ErrorOf("- 1\n- 2\n"),
@@ -330,10 +332,19 @@ TEST(EffectiveStudy, EmbeddedDefaultStudyRoundTrips) {
 
 TEST(EffectiveStudy, EveryKeyWithUnitAndDerivedMarks) {
   const std::string text = EffectiveStudyYaml(Load(kNoKeys));
+  // a single-plane study leaves the rigid rotor's keys out; a rigid-rotor study writes them all
+  const std::string rigid = EffectiveStudyYaml(Load("rotor:\n  configuration: rigid_rotor\n"));
   for (const KeySpec& spec : ModelKeys()) {
     const std::string last = spec.key.substr(spec.key.rfind('.') + 1);
-    EXPECT_NE(text.find(" " + last + ": "), std::string::npos) << spec.key;
+    if (!RigidRotorOnlyKey(spec.key)) {
+      EXPECT_NE(text.find(" " + last + ": "), std::string::npos) << spec.key;
+    }
+    EXPECT_NE(rigid.find(" " + last + ": "), std::string::npos) << spec.key;
   }
+  EXPECT_EQ(text.find("transverse_inertia"), std::string::npos);
+  EXPECT_EQ(text.find("  lower:"), std::string::npos);
+  EXPECT_NE(rigid.find("\n  lower:"), std::string::npos);
+  EXPECT_EQ(EffectiveStudyYaml(Load(rigid)), rigid);
   EXPECT_NE(text.find("  radial_clearance: 0.0003"), std::string::npos);
   EXPECT_NE(text.find("# [m] = 0.3 mm; radial drop clearance"), std::string::npos);
   EXPECT_NE(text.find("# [kg*m^2] inner-ring polar moment of inertia J_b; derived: thick ring"), std::string::npos);

@@ -165,7 +165,8 @@ TEST_F(TdbCommand, BadStudiesAreLocated) {
   const BadStudy cases[] = {
       {"unknown key", "rotor:\n  mass: 1\n  colour: red\n", {},
        "s.yaml:3:3: rotor.colour: unknown key; the keys of 'rotor' are: mass, polar_inertia, eccentricity, "
-       "drop_speed (`tdb init` writes every key with its meaning)"},
+       "drop_speed, configuration, transverse_inertia, upper_tdb_height, lower_tdb_height, couple_unbalance, "
+       "couple_unbalance_phase (`tdb init` writes every key with its meaning)"},
       {"misspelt key", "tdb:\n  radial_clearence: 0.3 mm\n", {},
        "s.yaml:2:3: tdb.radial_clearence: unknown key; did you mean 'tdb.radial_clearance'?"},
       {"misspelt key in section", "contact:\n  fricton: 0.1\n", {},
@@ -424,6 +425,61 @@ TEST_F(TdbCommand, BenchRundownTimesTheWholeDropBesideTheOneSecondDrop) {
   EXPECT_THAT(sweep.err, HasSubstr("w.yaml: study.kind: --rundown times one drop (kind 'simulate')"));
   EXPECT_EQ(Tdb({"bench", "--rundown", "--waterfall"}).status, 2);
   EXPECT_EQ(Tdb({"bench", "--rundown", "--duration", "2"}).status, 2);
+}
+
+// `tdb bench --jacobian` measures a calibrate study only; --steps and --tolerance belong to --gradient or --jacobian
+TEST_F(TdbCommand, BenchJacobianRefusesAnotherKindAndStrayOptions) {
+  Write(dir_ / "r.yaml", "study: {name: r, kind: simulate}\nsimulation: {duration: 0.05 s}\n");
+  const Outcome other = Tdb({"bench", "--jacobian", "--study", "r.yaml"});
+  EXPECT_EQ(other.status, 2);
+  EXPECT_THAT(other.err, HasSubstr("r.yaml: study.kind: --jacobian measures a calibrate study's Jacobian"));
+  const Outcome stray = Tdb({"bench", "--steps", "0.01,0.005"});
+  EXPECT_EQ(stray.status, 2);
+  EXPECT_THAT(stray.err, HasSubstr("--steps and --tolerance go with --gradient or --jacobian"));
+  EXPECT_EQ(Tdb({"bench", "--jacobian", "--waterfall"}).status, 2);
+  EXPECT_EQ(Tdb({"bench", "--no-fits"}).status, 2);
+}
+
+// rotor.configuration = rigid_rotor: one drop on both TDBs, each bearing judged and written; what the rigid rotor
+// cannot run yet is refused where the study says it
+TEST_F(TdbCommand, RunTheRigidRotorOnBothBearings) {
+  Write(dir_ / "rig.yaml", "study: {name: rig}\nrotor: {configuration: rigid_rotor}\n"
+                           "tdb: {lower: {radial_clearance: 0.25 mm}}\nsimulation: {duration: 50 ms}\n");
+  const Outcome o = Tdb({"run", "rig.yaml", "-o", "rig", "--no-report"});
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_THAT(o.out, HasSubstr("upper TDB: peak radial force"));
+  EXPECT_THAT(o.out, HasSubstr("lower TDB: peak radial force"));
+  EXPECT_THAT(o.out, HasSubstr("rotor: largest tilt"));
+  for (const char* file : {"timeseries.csv", "timeseries_lower.csv", "rotor.csv", "summary.json", "study.yaml"})
+    EXPECT_TRUE(fs::exists(dir_ / "rig" / file)) << file;
+  const nlohmann::json summary = nlohmann::json::parse(Read(dir_ / "rig" / "summary.json"));
+  ASSERT_TRUE(summary.contains("bearings"));
+  // the axial impact is the upper TDB's alone; both rings are in the drop
+  EXPECT_GT(summary["bearings"]["upper"]["metrics"]["peak_axial_force_N"].get<double>(), 1e4);
+  EXPECT_EQ(summary["bearings"]["lower"]["metrics"]["peak_axial_force_N"].get<double>(), 0.0);
+  EXPECT_EQ(summary["metrics"], summary["bearings"]["upper"]["metrics"]);
+  EXPECT_EQ(summary["rotor"]["configuration"], "rigid_rotor");
+  EXPECT_EQ(summary["verdicts"][0]["name"].get<std::string>().rfind("upper.", 0), 0u);
+  // the lower bearing's key went to the lower bearing only, and the effective study keeps it
+  const std::string effective = Read(dir_ / "rig" / "study.yaml");
+  EXPECT_THAT(effective, HasSubstr("configuration: rigid_rotor"));
+  EXPECT_THAT(effective, ::testing::ContainsRegex("\n  lower:\n(.*\n)*    radial_clearance: 0.00025"));
+  EXPECT_THAT(Read(dir_ / "rig" / "rotor.csv"), HasSubstr("tilt [rad]"));
+
+  Write(dir_ / "sweep.yaml", "study: {name: s, kind: sweep}\nrotor:\n  configuration: rigid_rotor\n"
+                             "sweep: {parameters: [{key: rotor.drop_speed, values: [1000 rpm, 2000 rpm]}]}\n");
+  const Outcome sweep = Tdb({"check", "sweep.yaml"});
+  EXPECT_EQ(sweep.status, 2);
+  EXPECT_THAT(sweep.err, HasSubstr("sweep.yaml:3:18: rotor.configuration: rigid_rotor runs in studies of kind simulate "
+                                   "only, for now (this one is of kind 'sweep')"));
+  Write(dir_ / "long.yaml", "study: {name: l}\nrotor: {configuration: rigid_rotor}\nsimulation: {until: standstill}\n");
+  const Outcome standstill = Tdb({"check", "long.yaml"});
+  EXPECT_EQ(standstill.status, 2);
+  EXPECT_THAT(standstill.err, HasSubstr("rigid_rotor runs to simulation.duration (until: duration) only"));
+  Write(dir_ / "bad.yaml", "study: {name: b}\nrotor: {configuration: rigid_rotor}\ntdb: {lower: {radial_clearance: 0 mm}}\n");
+  const Outcome bad = Tdb({"check", "bad.yaml"});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_THAT(bad.err, HasSubstr("tdb.lower.radial_clearance"));
 }
 
 }  // namespace

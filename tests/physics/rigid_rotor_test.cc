@@ -14,18 +14,16 @@
 namespace tdb {
 namespace {
 
-// The lower bearing out of reach of any excursion of these drops (the journal stays within ~0.5 mm)
-ModelParameters OutOfReach(ModelParameters p) {
-  p.tdb.radial_clearance = 20e-3;
+// The paper's rotor as a rigid rotor with the mass centre in the upper TDB's plane (the upper plane's forces exert
+// no tilting moment) and the lower bearing out of reach of any excursion of these drops (the journal stays within
+// ~0.8 mm)
+ModelParameters CentreInTheUpperPlane() {
+  ModelParameters p;
+  p.rotor.configuration = RotorConfiguration::kRigidRotor;
+  p.rotor.upper_tdb_height = 0;
+  p.rotor.lower_tdb_height = -0.7;
+  p.lower_tdb.radial_clearance = 20e-3;
   return p;
-}
-
-// The mass centre in the upper TDB's plane: the upper plane's forces exert no tilting moment
-RigidRotorGeometry CentreInTheUpperPlane() {
-  RigidRotorGeometry g;
-  g.upper_tdb_height = 0;
-  g.lower_tdb_height = -0.7;
-  return g;
 }
 
 double Relative(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
@@ -33,10 +31,9 @@ double Relative(double a, double b) { return std::abs(a - b) / std::max(std::abs
 // At a state in radial and axial contact, with the mass centre in the upper plane, the rigid rotor's rates of the
 // translation, spin and the upper rings are the single-plane model's (the same force laws on the same state)
 TEST(RigidRotorModel, CollapsesOntoTheSinglePlaneRatesWithTheCentreInTheUpperPlane) {
-  ModelParameters p = ResolveDerivedDefaults(ModelParameters{});
-  const ModelParameters lower = ResolveDerivedDefaults(OutOfReach(p));
+  const ModelParameters p = ResolveDerivedDefaults(CentreInTheUpperPlane());
   const TouchdownModel single(p);
-  const RigidRotorModel rigid(p, lower, CentreInTheUpperPlane());
+  const RigidRotorModel rigid(p);
   State y = single.InitialState();
   // the journal 0.322 mm from the ring's centre: 22 um radial penetration
   y[kX] = 0.25e-3, y[kY] = 0.12e-3;
@@ -77,15 +74,66 @@ TEST(RigidRotorModel, CollapsesOntoTheSinglePlaneRatesWithTheCentreInTheUpperPla
               1e-9 * single.MechanicalEnergy(y.data(), modes));
 }
 
+// The analytic Jacobian's rotor rows against central differences of the rates, at a state in contact at both
+// planes, tilted and tilting, with a static and a couple unbalance and a braking torque (the rings' rows are the
+// plane models' own Jacobians, checked there, with what they leave out)
+TEST(RigidRotorModel, TheRotorRowsOfTheJacobianAreTheDerivativesOfItsRates) {
+  ModelParameters p;
+  p.rotor.configuration = RotorConfiguration::kRigidRotor;
+  p.rotor.eccentricity = 0.1e-3;
+  p.rotor.couple_unbalance = 2e-4;
+  p.rotor.couple_unbalance_phase = 0.7;
+  p.braking.viscous_coefficient = 2.0;
+  p.braking.windage_coefficient = 1e-3;
+  const RigidRotorModel model(ResolveDerivedDefaults(p));
+  RigidState y = model.InitialState();
+  // the journal 0.337 mm off the axis at the upper plane, 0.323 mm at the lower: both in radial contact
+  y[kRigidX] = 0.33e-3, y[kRigidY] = 0.05e-3, y[kRigidTiltX] = -1e-5, y[kRigidTiltY] = 1e-5;
+  y[kRigidZ] -= 0.305e-3;  // 5 um into the upper end face
+  y[kRigidVx] = 0.02, y[kRigidVy] = -0.03, y[kRigidTiltRateX] = 0.01, y[kRigidTiltRateY] = -0.02;
+  y[kRigidVz] = -0.05, y[kRigidTheta] = 1.1;
+  RigidContactModes modes = model.ModesAt(y.data());
+  ASSERT_TRUE(modes.plane[0].radial && modes.plane[0].axial && modes.plane[1].radial);
+  Eigen::Matrix<double, kRigidStateSize, kRigidStateSize> jacobian;
+  model.Jacobian(y.data(), modes, jacobian.data());
+  const RigidState scales = model.StateScales();
+  for (int j = 0; j < kRigidStateSize; ++j) {
+    const double h = 1e-6 * scales[j];
+    RigidState plus = y, minus = y, f_plus, f_minus;
+    plus[j] += h, minus[j] -= h;
+    model.Derivatives(plus.data(), modes, f_plus.data(), nullptr);
+    model.Derivatives(minus.data(), modes, f_minus.data(), nullptr);
+    const RigidState column = (f_plus - f_minus) / (2 * h);
+    for (int i = 0; i < kRigidRotorStates; ++i) {
+      const double size = jacobian.row(i).cwiseProduct(scales.transpose()).cwiseAbs().maxCoeff() + 1e-300;
+      EXPECT_NEAR(jacobian(i, j) * scales[j], column[i] * scales[j], 1e-5 * size) << "row " << i << ", column " << j;
+    }
+  }
+}
+
+TEST(RigidRotorModel, ItsProblemsAreNamedByTheirKeys) {
+  ModelParameters p;
+  p.lower_tdb.radial_clearance = -1e-3;
+  EXPECT_FALSE(FindProblem(p)) << "a single-plane model has no lower bearing to judge";
+  p.rotor.configuration = RotorConfiguration::kRigidRotor;
+  ASSERT_TRUE(FindProblem(p));
+  EXPECT_EQ(FindProblem(p)->key, "tdb.lower.radial_clearance");
+  p.lower_tdb.radial_clearance = 0.3e-3;
+  p.rotor.lower_tdb_height = 0.8;
+  ASSERT_TRUE(FindProblem(p));
+  EXPECT_EQ(FindProblem(p)->key, "rotor.lower_tdb_height");
+  EXPECT_NE(FindProblem(p)->message.find("below rotor.upper_tdb_height"), std::string::npos);
+}
+
 // The paper's 3000 r/min drop (its first 0.3 s: the impact, the ring's spin-up and the whirl) on the rigid rotor
 // with the lower bearing out of reach and the mass centre in the upper plane: the single-plane drop's metrics
 TEST(RigidRotorSimulation, ReproducesTheSinglePlaneDropWithTheLowerBearingOutOfReach) {
-  const ModelParameters p;
+  const ModelParameters p = CentreInTheUpperPlane();
   SimulationOptions options;
   options.duration = 0.3;
   const SimulationResult single = Simulate(p, options);
   ASSERT_TRUE(single.ok()) << single.message;
-  const RigidRotorResult rigid = SimulateRigidRotor(p, OutOfReach(p), CentreInTheUpperPlane(), options);
+  const RigidRotorResult rigid = SimulateRigidRotor(p, options);
   ASSERT_TRUE(rigid.ok()) << rigid.message;
   const DropMetrics& a = rigid.planes[0].metrics;
   const DropMetrics& b = single.metrics;
@@ -116,19 +164,19 @@ TEST(RigidRotorSimulation, ReproducesTheSinglePlaneDropWithTheLowerBearingOutOfR
 // I_p Omega / I_t, the tilt rate keeping its magnitude, the angular momentum fixed.
 TEST(RigidRotorSimulation, FreeFlightNutatesAtIpOmegaOverIt) {
   ModelParameters p;
+  p.rotor.configuration = RotorConfiguration::kRigidRotor;
   p.environment.gravity = 0;
   p.rotor.eccentricity = 0;
-  p.tdb.radial_clearance = 20e-3;
-  RigidRotorGeometry g;
+  p.tdb.radial_clearance = p.lower_tdb.radial_clearance = 20e-3;
   // [rad/s] a tilt of at most 2 w0 / w_n = 0.7 mrad: 0.5 mm at the planes, far inside the clearance
   constexpr double kTiltRate = 2e-2;
-  RigidRotorModel model(ResolveDerivedDefaults(p), ResolveDerivedDefaults(p), g);
+  const RigidRotorModel model(ResolveDerivedDefaults(p));
   RigidState y0 = model.InitialState();
   y0[kRigidTiltRateX] = kTiltRate;
   SimulationOptions options;
   options.duration = 0.2;
   options.relative_tolerance = 1e-9;
-  const RigidRotorResult r = SimulateRigidRotor(p, p, g, options, y0);
+  const RigidRotorResult r = SimulateRigidRotor(p, options, y0);
   ASSERT_TRUE(r.ok()) << r.message;
   const std::vector<double>& t = r.rotor.Values("t");
   const std::vector<double>& wx = r.rotor.Values("tilt_rate_x");
@@ -141,7 +189,7 @@ TEST(RigidRotorSimulation, FreeFlightNutatesAtIpOmegaOverIt) {
     previous = a;
     EXPECT_NEAR(std::hypot(wx[i], wy[i]), kTiltRate, kTiltRate * 1e-5);
   }
-  const double expected = p.rotor.polar_inertia * p.rotor.drop_speed / g.transverse_inertia;  // 58.3 rad/s
+  const double expected = p.rotor.polar_inertia * p.rotor.drop_speed / p.rotor.transverse_inertia;  // 58.3 rad/s
   EXPECT_NEAR(angle / (t.back() - t.front()), expected, 1e-4 * expected);
   EXPECT_LT(r.energy_residual, 1e-8);
   // the axis cones about a fixed direction: the tilt returns to its start every nutation period
@@ -154,13 +202,13 @@ TEST(RigidRotorSimulation, FreeFlightNutatesAtIpOmegaOverIt) {
 // planes, conically.
 RigidRotorResult SymmetricDrop(double eccentricity, double couple) {
   ModelParameters p;
+  p.rotor.configuration = RotorConfiguration::kRigidRotor;
   p.environment.gravity = 0;
   p.rotor.eccentricity = eccentricity;
-  RigidRotorGeometry g;
-  g.couple_unbalance = couple;
+  p.rotor.couple_unbalance = couple;
   SimulationOptions options;
   options.duration = 0.15;
-  return SimulateRigidRotor(p, p, g, options);
+  return SimulateRigidRotor(p, options);
 }
 
 TEST(RigidRotorSimulation, StaticUnbalanceWhirlsCylindricallyCoupleUnbalanceConically) {

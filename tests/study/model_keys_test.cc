@@ -60,6 +60,9 @@ const char* const kExtraKeys[] = {
     "simulation.standstill_speed", "simulation.end_speed", "simulation.at_runaway", "simulation.integration",
     "simulation.multiscale_tolerance", "simulation.max_speedup", "simulation.full_resolution_time",
     "simulation.envelope_interval",
+    // the rigid rotor with tilt on two TDBs (docs/MODEL.md §17); and every tdb.* key again as tdb.lower.*
+    "rotor.configuration", "rotor.transverse_inertia", "rotor.upper_tdb_height", "rotor.lower_tdb_height",
+    "rotor.couple_unbalance", "rotor.couple_unbalance_phase",
 };
 
 TEST(StudySchema, EveryContractKeyIsRegistered) {
@@ -70,6 +73,10 @@ TEST(StudySchema, EveryContractKeyIsRegistered) {
 TEST(StudySchema, NothingElseIsRegisteredAndNothingTwice) {
   std::set<std::string> expected(std::begin(kContractKeys), std::end(kContractKeys));
   expected.insert(std::begin(kExtraKeys), std::end(kExtraKeys));
+  std::set<std::string> lower;
+  for (const std::string& key : expected)
+    if (key.rfind("tdb.", 0) == 0) lower.insert("tdb.lower." + key.substr(4));
+  expected.insert(lower.begin(), lower.end());
   std::set<std::string> registered;
   for (const KeySpec& spec : ModelKeys()) EXPECT_TRUE(registered.insert(spec.key).second) << spec.key;
   EXPECT_EQ(registered, expected);
@@ -173,7 +180,17 @@ TEST(StudySchema, AccessorsReachTheirOwnField) {
       if (&other == &spec) continue;
       EXPECT_EQ(other.get(changed), other.get(defaults)) << "also changed " << other.key;
     }
-    EXPECT_FALSE(SameParameters(changed, defaults));
+    if (!RigidRotorOnlyKey(spec.key)) {
+      EXPECT_FALSE(SameParameters(changed, defaults));
+    } else {
+      // a rigid-rotor key counts where the rigid rotor reads it
+      StudyParameters rigid = defaults;
+      rigid.model.rotor.configuration = RotorConfiguration::kRigidRotor;
+      StudyParameters rigid_changed = changed;
+      rigid_changed.model.rotor.configuration = RotorConfiguration::kRigidRotor;
+      EXPECT_TRUE(SameParameters(changed, defaults));
+      EXPECT_FALSE(SameParameters(rigid_changed, rigid));
+    }
   }
 }
 
