@@ -96,6 +96,34 @@ void SetDropIntegratorOptions(void* memory, const SimulationOptions& options,
   check(CVodeSetStopTime(memory, options.duration), "CVodeSetStopTime");
 }
 
+CvodesSession::CvodesSession() { SUNContext_Create(nullptr, &context_); }
+
+CvodesSession::~CvodesSession() {
+  if (memory_) CVodeFree(&memory_);
+  if (solver_) SUNLinSolFree(solver_);
+  if (matrix_) SUNMatDestroy(matrix_);
+  for (N_Vector v : {y_, q_, atol_, scratch_, scratch_q_})
+    if (v) N_VDestroy(v);
+  SUNContext_Free(&context_);
+}
+
+void AddSolverCounters(void* memory, SolverStatistics* stats) {
+  long steps = 0, rhs = 0, ls_rhs = 0, jacobians = 0, newton = 0, newton_fail = 0, error_fail = 0;
+  CVodeGetNumSteps(memory, &steps);
+  CVodeGetNumRhsEvals(memory, &rhs);
+  CVodeGetNumLinRhsEvals(memory, &ls_rhs);
+  CVodeGetNumJacEvals(memory, &jacobians);
+  CVodeGetNumNonlinSolvIters(memory, &newton);
+  CVodeGetNumNonlinSolvConvFails(memory, &newton_fail);
+  CVodeGetNumErrTestFails(memory, &error_fail);
+  stats->steps += steps;
+  stats->rhs_evaluations += rhs + ls_rhs;
+  stats->jacobian_evaluations += jacobians;
+  stats->newton_iterations += newton;
+  stats->newton_convergence_failures += newton_fail;
+  stats->error_test_failures += error_fail;
+}
+
 double RadialImpactSpeed(const double* y) {
   const double rho_x = y[kX] - y[kXi], rho_y = y[kY] - y[kYi];
   const double rho = std::max(std::hypot(rho_x, rho_y), 1e-300);

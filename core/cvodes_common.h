@@ -18,6 +18,7 @@
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_linearsolver.h>
 
+#include "core/metrics.h"
 #include "core/parameters.h"
 #include "core/small_lu.h"
 #include "core/touchdown_model.h"
@@ -57,6 +58,26 @@ void InitDropIntegrator(void* memory, SUNContext context, CVRhsFn rhs, void* use
 // budget, a largest step of 1 ms and the stop time at the duration. `check(flag, name)` is told each call's flag.
 void SetDropIntegratorOptions(void* memory, const SimulationOptions& options,
                               const std::function<void(int, const char*)>& check);
+
+// Owner of the SUNDIALS objects of one drop's integration (one context per call: re-entrant), for the single-plane
+// and the rigid-rotor drops.
+class CvodesSession {
+ public:
+  CvodesSession();
+  ~CvodesSession();
+  CvodesSession(const CvodesSession&) = delete;
+  CvodesSession& operator=(const CvodesSession&) = delete;
+
+  SUNContext context_ = nullptr;
+  void* memory_ = nullptr;
+  SUNMatrix matrix_ = nullptr;
+  SUNLinearSolver solver_ = nullptr;
+  N_Vector y_ = nullptr, q_ = nullptr, atol_ = nullptr, scratch_ = nullptr, scratch_q_ = nullptr;
+};
+
+// Adds the CVODES counters of `memory` to `stats`: they restart at every CVodeReInit, so they are added up
+// segment by segment.
+void AddSolverCounters(void* memory, SolverStatistics* stats);
 
 // [m/s] the penetration rates whose onset values the velocity-scaled contact laws keep (ContactModes)
 double RadialImpactSpeed(const double* y);

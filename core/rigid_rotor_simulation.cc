@@ -176,43 +176,6 @@ int RigidRoots(sunrealtype /*t*/, N_Vector y, sunrealtype* g, void* user_data) {
   }
 }
 
-class Session {
- public:
-  Session() { SUNContext_Create(nullptr, &context_); }
-  ~Session() {
-    if (memory_) CVodeFree(&memory_);
-    if (solver_) SUNLinSolFree(solver_);
-    if (matrix_) SUNMatDestroy(matrix_);
-    for (N_Vector v : {y_, q_, atol_, scratch_, scratch_q_})
-      if (v) N_VDestroy(v);
-    SUNContext_Free(&context_);
-  }
-  Session(const Session&) = delete;
-  Session& operator=(const Session&) = delete;
-  SUNContext context_ = nullptr;
-  void* memory_ = nullptr;
-  SUNMatrix matrix_ = nullptr;
-  SUNLinearSolver solver_ = nullptr;
-  N_Vector y_ = nullptr, q_ = nullptr, atol_ = nullptr, scratch_ = nullptr, scratch_q_ = nullptr;
-};
-
-void AddCounters(void* memory, SolverStatistics* stats) {
-  long steps = 0, rhs = 0, ls_rhs = 0, jacobians = 0, newton = 0, newton_fail = 0, error_fail = 0;
-  CVodeGetNumSteps(memory, &steps);
-  CVodeGetNumRhsEvals(memory, &rhs);
-  CVodeGetNumLinRhsEvals(memory, &ls_rhs);
-  CVodeGetNumJacEvals(memory, &jacobians);
-  CVodeGetNumNonlinSolvIters(memory, &newton);
-  CVodeGetNumNonlinSolvConvFails(memory, &newton_fail);
-  CVodeGetNumErrTestFails(memory, &error_fail);
-  stats->steps += steps;
-  stats->rhs_evaluations += rhs + ls_rhs;
-  stats->jacobian_evaluations += jacobians;
-  stats->newton_iterations += newton;
-  stats->newton_convergence_failures += newton_fail;
-  stats->error_test_failures += error_fail;
-}
-
 const char* const kRotorChannels[][2] = {
     {"t", "s"},           {"x", "m"},          {"y", "m"},           {"tilt_x", "rad"},
     {"tilt_y", "rad"},    {"tilt", "rad"},     {"tilt_rate_x", "rad/s"}, {"tilt_rate_y", "rad/s"},
@@ -283,7 +246,7 @@ RigidRotorResult SimulateRigidRotor(const ModelParameters& unresolved, const Sim
   std::vector<std::vector<double>> rotor_rows(std::size(kRotorChannels));
   const double initial_energy = model.MechanicalEnergy(y0.data(), data.modes);
 
-  Session s;
+  CvodesSession s;
   const double rtol = options.relative_tolerance;
   s.y_ = N_VNew_Serial(kRigidStateSize, s.context_);
   s.scratch_ = N_VNew_Serial(kRigidStateSize, s.context_);
@@ -424,7 +387,7 @@ RigidRotorResult SimulateRigidRotor(const ModelParameters& unresolved, const Sim
       data.modes.plane[1].axial = false;
       if (mode_root) {
         ++events;
-        AddCounters(s.memory_, &result.solver);
+        AddSolverCounters(s.memory_, &result.solver);
         double tq = t;
         CVodeGetQuad(s.memory_, &tq, s.q_);
         CVodeReInit(s.memory_, t, s.y_);
@@ -434,7 +397,7 @@ RigidRotorResult SimulateRigidRotor(const ModelParameters& unresolved, const Sim
   }
   double tq = t;
   CVodeGetQuad(s.memory_, &tq, s.q_);
-  AddCounters(s.memory_, &result.solver);
+  AddSolverCounters(s.memory_, &result.solver);
   result.end_time = rotor_rows[0].back();
 
   for (int k = 0; k < kPlanes; ++k) {

@@ -147,31 +147,6 @@ void CollectSolverMessage(int error_code, const char* module, const char* functi
   data->solver_messages += out.str();
 }
 
-// Owner of the SUNDIALS objects of one simulation (one context per call: re-entrant).
-class CvodesSession {
- public:
-  CvodesSession() { SUNContext_Create(nullptr, &context_); }
-  ~CvodesSession() {
-    if (memory_) CVodeFree(&memory_);
-    if (solver_) SUNLinSolFree(solver_);
-    if (matrix_) SUNMatDestroy(matrix_);
-    if (y_) N_VDestroy(y_);
-    if (q_) N_VDestroy(q_);
-    if (atol_) N_VDestroy(atol_);
-    if (scratch_) N_VDestroy(scratch_);
-    if (scratch_q_) N_VDestroy(scratch_q_);
-    SUNContext_Free(&context_);
-  }
-  CvodesSession(const CvodesSession&) = delete;
-  CvodesSession& operator=(const CvodesSession&) = delete;
-
-  SUNContext context_ = nullptr;
-  void* memory_ = nullptr;
-  SUNMatrix matrix_ = nullptr;
-  SUNLinearSolver solver_ = nullptr;
-  N_Vector y_ = nullptr, q_ = nullptr, atol_ = nullptr, scratch_ = nullptr, scratch_q_ = nullptr;
-};
-
 // Whether the step budget can suffice, judged as the run goes (a hopeless run is stopped at a tenth of the
 // budget instead of at its end). Every twentieth of the budget it takes the step rate of that stretch: when the
 // rest of the drop, at that rate, needs more than twice the steps left, or when contact events come at every
@@ -226,23 +201,6 @@ class StepBudgetWatch {
   double window_start_time_ = 0;
 };
 
-// CVODES counters restart at every CVodeReInit, so they are added up segment by segment.
-void AddCounters(void* memory, SolverStatistics* stats) {
-  long steps = 0, rhs = 0, ls_rhs = 0, jacobians = 0, newton = 0, newton_fail = 0, error_fail = 0;
-  CVodeGetNumSteps(memory, &steps);
-  CVodeGetNumRhsEvals(memory, &rhs);
-  CVodeGetNumLinRhsEvals(memory, &ls_rhs);
-  CVodeGetNumJacEvals(memory, &jacobians);
-  CVodeGetNumNonlinSolvIters(memory, &newton);
-  CVodeGetNumNonlinSolvConvFails(memory, &newton_fail);
-  CVodeGetNumErrTestFails(memory, &error_fail);
-  stats->steps += steps;
-  stats->rhs_evaluations += rhs + ls_rhs;
-  stats->jacobian_evaluations += jacobians;
-  stats->newton_iterations += newton;
-  stats->newton_convergence_failures += newton_fail;
-  stats->error_test_failures += error_fail;
-}
 
 std::string Format(double value, int precision = 4) {
   std::ostringstream out;
@@ -641,7 +599,7 @@ SimulationResult Simulate(const ModelParameters& unresolved, const SimulationOpt
         pending_speedup != data.speedup &&
         (pending_speedup < data.speedup || pending_speedup > 1.25 * data.speedup || pending_speedup == 1.0);
     if (reinitialize || new_speedup) {
-      AddCounters(s.memory_, &metrics.solver);
+      AddSolverCounters(s.memory_, &metrics.solver);
       double tq = tau;
       CVodeGetQuad(s.memory_, &tq, s.q_);
       if (new_speedup) {
@@ -674,7 +632,7 @@ SimulationResult Simulate(const ModelParameters& unresolved, const SimulationOpt
   }
   double tq = tau;
   CVodeGetQuad(s.memory_, &tq, s.q_);  // the work up to the last step
-  AddCounters(s.memory_, &metrics.solver);
+  AddSolverCounters(s.memory_, &metrics.solver);
   if (result.ok() && !ended) {
     result.end = DropEnd::kTimeLimit;
     result.end_description = "time limit simulation.duration = " + Format(options.duration) + " s";
