@@ -887,6 +887,24 @@ Study Validate(const YAML::Node& yaml, std::string_view yaml_text, const std::st
     CheckStudyName(name);
   }
 
+  // valid, but likely a mistake: the rigid rotor's lower TDB has keys of its own (tdb.lower.*, the paper's
+  // defaults), so a tdb.* key given without its tdb.lower.* twin changes the upper bearing only (the axial
+  // clearance aside: the lower TDB's is never closed)
+  if (study.parameters.model.rotor.configuration == RotorConfiguration::kRigidRotor) {
+    std::string upper_only;
+    for (const Entry& entry : collected.entries) {
+      if (!entry.spec || entry.key.rfind("tdb.", 0) != 0 || entry.key.rfind("tdb.lower.", 0) == 0) continue;
+      if (entry.key == "tdb.axial_clearance") continue;  // the lower TDB takes no axial load
+      if (Decisive(collected, entry.key) != &entry) continue;
+      if (Decisive(collected, "tdb.lower." + entry.key.substr(4))) continue;
+      upper_only += (upper_only.empty() ? "" : ", ") + entry.key + " (" + entry.key_location.Prefix() + ")";
+    }
+    if (!upper_only.empty())
+      ReadingWarnings::Add(source + ": rotor.configuration = rigid_rotor: these keys set the upper TDB only, the lower "
+                           "one keeps its own value (tdb.lower.*, by default the paper's): " + upper_only +
+                           "; give tdb.lower.* as well where both bearings change");
+  }
+
   // cross-field rules
   CheckStiffnessUnits(collected, study.parameters);
   if (auto problem = FindProblem(study.parameters.model)) FailProblem(collected, source, *problem);

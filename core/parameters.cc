@@ -207,6 +207,9 @@ std::optional<ParameterProblem> FindProblem(const ModelParameters& p) {
   }
 
   TDB_REQUIRE(p.environment.gravity >= 0, "environment.gravity", ">= 0", p.environment.gravity, "m/s^2");
+  if (r.configuration == RotorConfiguration::kSinglePlane && r.release != RotorRelease::kAtRest)
+    return ParameterProblem{"rotor.release", "orbit is the rigid rotor's release (rotor.configuration: "
+                                             "rigid_rotor) only, for now; the single plane is released at rest"};
 
   // the rigid rotor's geometry and its lower bearing (docs/MODEL.md §17)
   if (r.configuration == RotorConfiguration::kRigidRotor) {
@@ -223,10 +226,20 @@ std::optional<ParameterProblem> FindProblem(const ModelParameters& p) {
                 r.couple_unbalance_phase, "rad");
     ModelParameters lower = LowerBearingModel(p);
     lower.rotor.configuration = RotorConfiguration::kSinglePlane;
+    lower.rotor.release = RotorRelease::kAtRest;
     if (std::optional<ParameterProblem> problem = FindProblem(lower)) {
       if (problem->key.rfind("tdb.", 0) == 0) problem->key = "tdb.lower." + problem->key.substr(4);
       return problem;
     }
+    TDB_REQUIRE(r.release_orbit_upper >= 0 && r.release_orbit_upper < p.tdb.radial_clearance,
+                "rotor.release_orbit_upper", "in [0, tdb.radial_clearance) (" + Fmt(p.tdb.radial_clearance) + " m)",
+                r.release_orbit_upper, "m");
+    TDB_REQUIRE(r.release_orbit_lower >= 0 && r.release_orbit_lower < p.lower_tdb.radial_clearance,
+                "rotor.release_orbit_lower",
+                "in [0, tdb.lower.radial_clearance) (" + Fmt(p.lower_tdb.radial_clearance) + " m)",
+                r.release_orbit_lower, "m");
+    TDB_REQUIRE(std::isfinite(r.release_orbit_phase), "rotor.release_orbit_phase", "a finite angle",
+                r.release_orbit_phase, "rad");
   }
   return std::nullopt;
 }

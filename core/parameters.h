@@ -18,6 +18,11 @@ inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kRpm = 2.0 * kPi / 60.0;  // [rad/s] per r/min
 
 enum class RotorConfiguration { kSinglePlane, kRigidRotor };
+// The rotor's state when the magnetic bearings let go (docs/MODEL.md §17).
+enum class RotorRelease {
+  kAtRest,  // centred on the axis, untilted, no lateral motion
+  kOrbit,   // rigid rotor: on the synchronous orbit the magnetic bearings held (the unbalance response)
+};
 
 struct RotorParameters {
   double mass = 3000.0;                 // [kg] > 0; paper Table 1
@@ -35,6 +40,13 @@ struct RotorParameters {
   double lower_tdb_height = -0.7;  // [m] < upper_tdb_height; of the lower TDB plane (below the centre: < 0); estimate
   double couple_unbalance = 0.0;        // [rad] [0, 0.1); chi, tilt of the principal axis from the geometric axis
   double couple_unbalance_phase = 0.0;  // [rad] its angle ahead of the static unbalance's (eccentricity)
+  // the release (rigid rotor): at rest, or on a forward synchronous orbit of these radii at the two TDB planes
+  // (each below its plane's radial clearance), the lower one's point `release_orbit_phase` ahead of the upper's
+  // (0: cylindrical, pi: conical), the orbit's phase at the upper plane that of the static unbalance
+  RotorRelease release = RotorRelease::kAtRest;
+  double release_orbit_upper = 0.0;  // [m] >= 0
+  double release_orbit_lower = 0.0;  // [m] >= 0
+  double release_orbit_phase = 0.0;  // [rad]
 };
 
 // Ball set between inner and outer ring, linearized (docs/MODEL.md §4); the ball complement is not in the paper.

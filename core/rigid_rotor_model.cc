@@ -34,7 +34,26 @@ RigidState RigidRotorModel::InitialState() const {
   // the upper plane's shoulder starts c_a above its ring's end face, as in the single-plane model
   const State upper = planes_[0].InitialState();
   y[kRigidZ] = upper[kZ];
-  y[kRigidOmega] = planes_[0].parameters().rotor.drop_speed;
+  const double omega = planes_[0].parameters().rotor.drop_speed;
+  y[kRigidOmega] = omega;
+  if (rotor_.release == RotorRelease::kOrbit) {
+    // the journals on forward synchronous orbits at the planes, the upper one at angle 0 (the static unbalance's at
+    // t = 0), the lower one release_orbit_phase ahead; the axis through both: theta_y = (x_u - x_l) / (h_u - h_l),
+    // x = x_u - h_u theta_y, theta_x = -(y_u - y_l) / (h_u - h_l), y = y_u + h_u theta_x; the rates alike
+    const double hu = rotor_.upper_tdb_height, hl = rotor_.lower_tdb_height;
+    const double ru = rotor_.release_orbit_upper, rl = rotor_.release_orbit_lower, phase = rotor_.release_orbit_phase;
+    const double xu = ru, yu = 0, vxu = 0, vyu = ru * omega;
+    const double xl = rl * std::cos(phase), yl = rl * std::sin(phase);
+    const double vxl = -rl * omega * std::sin(phase), vyl = rl * omega * std::cos(phase);
+    y[kRigidTiltY] = (xu - xl) / (hu - hl);
+    y[kRigidX] = xu - hu * y[kRigidTiltY];
+    y[kRigidTiltX] = -(yu - yl) / (hu - hl);
+    y[kRigidY] = yu + hu * y[kRigidTiltX];
+    y[kRigidTiltRateY] = (vxu - vxl) / (hu - hl);
+    y[kRigidVx] = vxu - hu * y[kRigidTiltRateY];
+    y[kRigidTiltRateX] = -(vyu - vyl) / (hu - hl);
+    y[kRigidVy] = vyu + hu * y[kRigidTiltRateX];
+  }
   return y;
 }
 

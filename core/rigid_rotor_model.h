@@ -64,8 +64,9 @@ class RigidRotorModel {
   const RotorParameters& rotor() const { return rotor_; }
   double plane_height(int k) const { return k == 0 ? rotor_.upper_tdb_height : rotor_.lower_tdb_height; }
 
-  // Centred at rest on the axis, untilted, spinning at the drop speed; each plane's rings at their static rest
-  // positions; temperatures at ambient.
+  // Spinning at the drop speed, centred at rest on the axis and untilted (rotor.release = at_rest) or with the
+  // journals on their release orbits (orbit); each plane's rings at their static rest positions; temperatures at
+  // ambient.
   RigidState InitialState() const;
 
   // Plane k's view of the state in the single-plane model's layout (kStateSize): the journal where the axis

@@ -280,6 +280,23 @@ std::vector<KeySpec> BuildModelKeys() {
                   "(I_p - I_t) chi Omega^2 rotates with the rotor"));
   k.push_back(Key("rotor.couple_unbalance_phase", Field(&P::model, &M::rotor, &R::couple_unbalance_phase),
                   D::kAngle, Anything(), "rigid_rotor: angle of the couple unbalance ahead of the static one's"));
+  k.push_back(Choice("rotor.release", Field(&P::model, &M::rotor, &R::release), {"at_rest", "orbit"},
+                     "rigid_rotor: the state when the magnetic bearings let go: at_rest (centred, untilted) or orbit "
+                     "(the forward synchronous orbit they held, of the radii below)"));
+  k.push_back(WithRelated(Key("rotor.release_orbit_upper", Field(&P::model, &M::rotor, &R::release_orbit_upper),
+                              D::kLength, AtLeast(0),
+                              "rigid_rotor, release: orbit: the orbit's radius at the upper TDB plane, below "
+                              "tdb.radial_clearance"),
+                          {"tdb.radial_clearance"}));
+  k.push_back(WithRelated(Key("rotor.release_orbit_lower", Field(&P::model, &M::rotor, &R::release_orbit_lower),
+                              D::kLength, AtLeast(0),
+                              "rigid_rotor, release: orbit: the orbit's radius at the lower TDB plane, below "
+                              "tdb.lower.radial_clearance"),
+                          {"tdb.lower.radial_clearance"}));
+  k.push_back(Key("rotor.release_orbit_phase", Field(&P::model, &M::rotor, &R::release_orbit_phase), D::kAngle,
+                  Anything(),
+                  "rigid_rotor, release: orbit: the lower orbit's point ahead of the upper one's (0 cylindrical, "
+                  "180 deg conical)"));
 
   // touchdown bearing geometry and rings
   k.push_back(Key("tdb.bore_diameter", Field(&P::model, &M::tdb, &T::bore_diameter), D::kLength, Above(0),
@@ -701,7 +718,8 @@ const KeySpec* FindKey(std::string_view key) {
 bool RigidRotorOnlyKey(std::string_view key) {
   if (key.rfind("tdb.lower.", 0) == 0) return true;
   for (std::string_view rotor : {"rotor.transverse_inertia", "rotor.upper_tdb_height", "rotor.lower_tdb_height",
-                                 "rotor.couple_unbalance", "rotor.couple_unbalance_phase"})
+                                 "rotor.couple_unbalance", "rotor.couple_unbalance_phase", "rotor.release",
+                                 "rotor.release_orbit_upper", "rotor.release_orbit_lower", "rotor.release_orbit_phase"})
     if (key == rotor) return true;
   return false;
 }

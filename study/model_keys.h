@@ -81,8 +81,8 @@ const std::vector<KeySpec>& ModelKeys();
 const KeySpec* FindKey(std::string_view key);
 
 // Whether a key is read by the rigid rotor only (rotor.configuration = rigid_rotor): the lower TDB's tdb.lower.*
-// and the rotor's geometry (transverse inertia, plane heights, couple unbalance). A single-plane study's written
-// forms leave them out.
+// and the rotor's geometry (transverse inertia, plane heights, couple unbalance) and release. A single-plane
+// study's written forms leave them out.
 bool RigidRotorOnlyKey(std::string_view key);
 
 // A value of `key` as a person reads it: in its engineering unit ("0.15 mm", "3000 rpm"), else with its SI unit

@@ -96,7 +96,8 @@ TEST(StudyLoaderErrors, UnknownKey) {
   EXPECT_EQ(ErrorOf("rotor:\n  mass: 1\n  colour: red\n"),
             "s.yaml:3:3: rotor.colour: unknown key; the keys of 'rotor' are: mass, polar_inertia, eccentricity, "
             "drop_speed, configuration, transverse_inertia, upper_tdb_height, lower_tdb_height, couple_unbalance, "
-            "couple_unbalance_phase (`tdb init` writes every key with its meaning)");
+            "couple_unbalance_phase, release, release_orbit_upper, release_orbit_lower, release_orbit_phase (`tdb init` "
+            "writes every key with its meaning)");
   EXPECT_EQ(ErrorOf("foo: 1\n"),
             "s.yaml:1:1: foo: unknown section; a study has: study, rotor, tdb, contact, materials, thermal, "
             "gaps, braking, environment, simulation, sweep, optimize, calibrate");
@@ -163,7 +164,7 @@ TEST(StudyLoaderErrors, WrongType) {
   EXPECT_EQ(ErrorOf("rotor: 3\n"),
             "s.yaml:1:8: rotor: is a section: expected its keys beneath it (mass, polar_inertia, eccentricity, "
             "drop_speed, configuration, transverse_inertia, upper_tdb_height, lower_tdb_height, couple_unbalance, "
-            "couple_unbalance_phase), got '3'");
+            "couple_unbalance_phase, release, release_orbit_upper, release_orbit_lower, release_orbit_phase), got '3'");
   EXPECT_EQ(ErrorOf("rotor:\n  mass:\n"),
             "s.yaml:2:3: rotor.mass: expected a number in kg or a string '<number> <unit>' (kg, g); got nothing");
   EXPECT_EQ(ErrorOf("- 1\n- 2\n"),

@@ -166,7 +166,8 @@ TEST_F(TdbCommand, BadStudiesAreLocated) {
       {"unknown key", "rotor:\n  mass: 1\n  colour: red\n", {},
        "s.yaml:3:3: rotor.colour: unknown key; the keys of 'rotor' are: mass, polar_inertia, eccentricity, "
        "drop_speed, configuration, transverse_inertia, upper_tdb_height, lower_tdb_height, couple_unbalance, "
-       "couple_unbalance_phase (`tdb init` writes every key with its meaning)"},
+       "couple_unbalance_phase, release, release_orbit_upper, release_orbit_lower, release_orbit_phase (`tdb init` "
+            "writes every key with its meaning)"},
       {"misspelt key", "tdb:\n  radial_clearence: 0.3 mm\n", {},
        "s.yaml:2:3: tdb.radial_clearence: unknown key; did you mean 'tdb.radial_clearance'?"},
       {"misspelt key in section", "contact:\n  fricton: 0.1\n", {},
@@ -465,6 +466,17 @@ TEST_F(TdbCommand, RunTheRigidRotorOnBothBearings) {
   EXPECT_THAT(effective, HasSubstr("configuration: rigid_rotor"));
   EXPECT_THAT(effective, ::testing::ContainsRegex("\n  lower:\n(.*\n)*    radial_clearance: 0.00025"));
   EXPECT_THAT(Read(dir_ / "rig" / "rotor.csv"), HasSubstr("tilt [rad]"));
+
+  // a tdb.* key without its tdb.lower.* twin changes the upper bearing only: said, not refused
+  Write(dir_ / "upper.yaml", "study: {name: u}\nrotor: {configuration: rigid_rotor}\n"
+                             "tdb:\n  radial_clearance: 0.25 mm\n  width: 33 mm\n  lower: {width: 33 mm}\n");
+  const Outcome upper = Tdb({"check", "upper.yaml"});
+  EXPECT_EQ(upper.status, 0) << upper.err;
+  EXPECT_THAT(upper.err, HasSubstr("upper.yaml: rotor.configuration = rigid_rotor: these keys set the upper TDB "
+                                   "only, the lower one keeps its own value (tdb.lower.*, by default the paper's): "
+                                   "tdb.radial_clearance (upper.yaml:4:3); give tdb.lower.* as well"));
+  EXPECT_THAT(upper.err, ::testing::Not(HasSubstr("tdb.width (")));
+  EXPECT_THAT(Tdb({"check", "rig.yaml"}).err, ::testing::Not(HasSubstr("set the upper TDB only")));
 
   Write(dir_ / "sweep.yaml", "study: {name: s, kind: sweep}\nrotor:\n  configuration: rigid_rotor\n"
                              "sweep: {parameters: [{key: rotor.drop_speed, values: [1000 rpm, 2000 rpm]}]}\n");

@@ -111,6 +111,55 @@ TEST(RigidRotorModel, TheRotorRowsOfTheJacobianAreTheDerivativesOfItsRates) {
   }
 }
 
+// Released from the orbit the magnetic bearings held: the journals start on it at both planes, moving forward at
+// the drop speed; in phase the rotor whirls on cylindrically, in antiphase conically
+TEST(RigidRotorModel, ReleasedFromAnOrbitTheJournalsStartOnIt) {
+  ModelParameters p;
+  p.rotor.configuration = RotorConfiguration::kRigidRotor;
+  p.rotor.release = RotorRelease::kOrbit;
+  p.rotor.release_orbit_upper = 0.1e-3;
+  p.rotor.release_orbit_lower = 0.2e-3;
+  p.rotor.release_orbit_phase = kPi / 2;
+  const RigidRotorModel model(ResolveDerivedDefaults(p));
+  const RigidState y = model.InitialState();
+  const double w = p.rotor.drop_speed;
+  State upper, lower;
+  model.PlaneState(0, y.data(), upper.data());
+  model.PlaneState(1, y.data(), lower.data());
+  EXPECT_NEAR(upper[kX], 0.1e-3, 1e-15);
+  EXPECT_NEAR(upper[kY], 0.0, 1e-15);
+  EXPECT_NEAR(upper[kVx], 0.0, 1e-12);
+  EXPECT_NEAR(upper[kVy], 0.1e-3 * w, 1e-12);
+  EXPECT_NEAR(lower[kX], 0.0, 1e-15);
+  EXPECT_NEAR(lower[kY], 0.2e-3, 1e-15);
+  EXPECT_NEAR(lower[kVx], -0.2e-3 * w, 1e-12);
+  EXPECT_NEAR(lower[kVy], 0.0, 1e-12);
+  // the orbit must lie inside the clearance, and the single plane is released at rest only
+  p.rotor.release_orbit_lower = 0.3e-3;
+  ASSERT_TRUE(FindProblem(p));
+  EXPECT_EQ(FindProblem(p)->key, "rotor.release_orbit_lower");
+  p.rotor.configuration = RotorConfiguration::kSinglePlane;
+  ASSERT_TRUE(FindProblem(p));
+  EXPECT_EQ(FindProblem(p)->key, "rotor.release");
+}
+
+TEST(RigidRotorSimulation, AnOrbitInPhaseWhirlsOnCylindricallyInAntiphaseConically) {
+  for (const double phase : {0.0, kPi}) {
+    ModelParameters p;
+    p.rotor.configuration = RotorConfiguration::kRigidRotor;
+    p.environment.gravity = 0;  // no axial contact: the two planes alike
+    p.rotor.release = RotorRelease::kOrbit;
+    p.rotor.release_orbit_upper = p.rotor.release_orbit_lower = 0.25e-3;
+    p.rotor.release_orbit_phase = phase;
+    SimulationOptions options;
+    options.duration = 0.1;
+    const RigidRotorResult r = SimulateRigidRotor(p, options);
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_GT(r.planes[0].metrics.peak_excursion_m, 0.25e-3);
+    EXPECT_EQ(r.whirl_shape, phase == 0 ? WhirlShape::kCylindrical : WhirlShape::kConical) << r.whirl_in_phase;
+  }
+}
+
 TEST(RigidRotorModel, ItsProblemsAreNamedByTheirKeys) {
   ModelParameters p;
   p.lower_tdb.radial_clearance = -1e-3;

@@ -62,7 +62,8 @@ const char* const kExtraKeys[] = {
     "simulation.envelope_interval",
     // the rigid rotor with tilt on two TDBs (docs/MODEL.md §17); and every tdb.* key again as tdb.lower.*
     "rotor.configuration", "rotor.transverse_inertia", "rotor.upper_tdb_height", "rotor.lower_tdb_height",
-    "rotor.couple_unbalance", "rotor.couple_unbalance_phase",
+    "rotor.couple_unbalance", "rotor.couple_unbalance_phase", "rotor.release", "rotor.release_orbit_upper",
+    "rotor.release_orbit_lower", "rotor.release_orbit_phase",
 };
 
 TEST(StudySchema, EveryContractKeyIsRegistered) {
