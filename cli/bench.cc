@@ -86,23 +86,11 @@ Study DropBenchStudy(const std::string& path) {
 
 BenchRun RunBenchOnce(const Study& study) {
   const ModelParameters model = ResolveDerivedDefaults(study.parameters.model);
-  if (model.rotor.configuration == RotorConfiguration::kRigidRotor) {
-    // the rigid rotor on both TDBs (core/rigid_rotor_simulation.h); the upper bearing's metrics stand for the drop
-    const auto start = std::chrono::steady_clock::now();
-    const RigidRotorResult result = SimulateRigidRotor(model, study.parameters.options);
-    const auto stop = std::chrono::steady_clock::now();
-    BenchRun run;
-    run.ok = result.ok();
-    run.message = result.message;
-    run.wall_time_s = std::chrono::duration<double>(stop - start).count();
-    run.simulated_time_s = result.end_time;
-    run.end = result.ok() ? DropEndName(::tdb::DropEnd::kTimeLimit) : SimulationStatusName(result.status);
-    run.end_description = result.ok() ? "time limit" : result.message;
-    run.metrics = result.planes[0].metrics;
-    return run;
-  }
   const auto start = std::chrono::steady_clock::now();
-  const SimulationResult result = Simulate(model, study.parameters.options);
+  // the rigid rotor on both TDBs (core/rigid_rotor_simulation.h): its upper bearing's drop stands for it
+  const SimulationResult result = model.rotor.configuration == RotorConfiguration::kRigidRotor
+                                      ? SimulateRigidRotor(model, study.parameters.options).planes[0]
+                                      : Simulate(model, study.parameters.options);
   const auto stop = std::chrono::steady_clock::now();
   BenchRun run;
   run.ok = result.ok();

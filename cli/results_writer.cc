@@ -19,12 +19,13 @@ std::vector<study::Verdict> DropVerdicts(const Study& study, const SimulationRes
                           study::DropEndOf(result, study.parameters.options), study.parameters.options);
 }
 
+const char* DropSummaryStatus(SimulationStatus status) {
+  return status == SimulationStatus::kOk ? "ok" : status == SimulationStatus::kInterrupted ? "interrupted" : "failed";
+}
+
 std::string SimulationSummaryJson(const Study& study, const SimulationResult& result) {
   Json summary = Json::object();
-  const char* status = result.ok()                                        ? "ok"
-                       : result.status == SimulationStatus::kInterrupted ? "interrupted"
-                                                                         : "failed";
-  AddSummaryHeaderWithStatus(summary, study, status, result.message);
+  AddSummaryHeaderWithStatus(summary, study, DropSummaryStatus(result.status), result.message);
   summary["end_time_s"] = JsonNumber(result.end_time);
   const std::vector<study::Verdict> verdicts = DropVerdicts(study, result);
   summary["verdict"] = study::VerdictStateName(study::WorstState(verdicts));

@@ -44,6 +44,9 @@ std::vector<study::Verdict> DropVerdicts(const Study& study, const SimulationRes
 // ("not applicable") is written as null; then "drop", DropJson.
 std::string SimulationSummaryJson(const Study& study, const SimulationResult& result);
 
+// summary.json's "status" of a drop: "ok", "interrupted" or "failed".
+const char* DropSummaryStatus(SimulationStatus status);
+
 // The "drop" object of summary.json (docs/MODEL.md §14): end (DropEndName; null for a run that failed),
 // end_description, end_time_s, valid_until_s (null when valid throughout) and validity_limit,
 // time_to_standstill_s, end_rotor_speed_rad_s, whip_to_synchronous_time_s and _speed_rad_s, max_speedup,

@@ -37,10 +37,7 @@ std::array<std::vector<study::Verdict>, kPlanes> BearingVerdicts(const Study& st
 std::string SummaryJson(const Study& study, const RigidRotorResult& result,
                         const std::array<std::vector<study::Verdict>, kPlanes>& verdicts) {
   Json summary = Json::object();
-  const char* status = result.ok()                                        ? "ok"
-                       : result.status == SimulationStatus::kInterrupted ? "interrupted"
-                                                                         : "failed";
-  AddSummaryHeaderWithStatus(summary, study, status, result.message);
+  AddSummaryHeaderWithStatus(summary, study, DropSummaryStatus(result.status), result.message);
   summary["end_time_s"] = JsonNumber(result.end_time);
   std::vector<study::Verdict> all = verdicts[0];
   all.insert(all.end(), verdicts[1].begin(), verdicts[1].end());

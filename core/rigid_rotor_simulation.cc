@@ -297,7 +297,9 @@ RigidRotorResult SimulateRigidRotor(const ModelParameters& unresolved, const Sim
     for (int k = 0; k < kPlanes; ++k) {
       State plane_y;
       model.PlaneState(k, y, plane_y.data());
-      const AuditSegment audit{0, model.plane(k).MechanicalEnergy(plane_y.data(), data.modes.plane[static_cast<std::size_t>(k)]), 0, 0, 1};
+      // the plane's own audit means nothing (the rotor's energy is not a plane's): its channel is replaced by the
+      // rotor's below, so no energy is computed for it
+      const AuditSegment audit{};
       recorders[static_cast<std::size_t>(k)]->Sample(t, plane_y.data(), q + k * kDissipationSize,
                                                      data.modes.plane[static_cast<std::size_t>(k)], audit, -1);
     }
